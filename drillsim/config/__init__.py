@@ -1,0 +1,1 @@
+"""Well-plan configuration: pydantic schema, YAML loading with line numbers, overrides."""

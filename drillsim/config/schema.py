@@ -1,0 +1,286 @@
+"""The well plan schema (PRODUCT.md "The well plan").
+
+Values are stored in *plan units*: SI, except survey angles (deg), rotary speeds (rpm)
+and build/turn rates (deg/30 m). Any scalar may be given as a unit string; it is
+converted here, once. `drillsim.params` turns a validated plan into the SI bundle.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal, Union
+
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, model_validator
+
+from drillsim.units import UnitParseError, to_plan_unit
+
+
+def _kind(kind: str):
+    def parse(value):
+        if value is None:
+            return value
+        try:
+            return to_plan_unit(value, kind)
+        except UnitParseError as exc:
+            raise ValueError(str(exc)) from None
+
+    return BeforeValidator(parse)
+
+
+def _q(kind: str, *constraints):
+    return Annotated[float, _kind(kind), *constraints]
+
+
+Length = _q("length")
+PositiveLength = _q("length", Field(gt=0))
+NonNegLength = _q("length", Field(ge=0))
+Angle = _q("angle")
+Dogleg = _q("dogleg")
+PositiveLinearMass = _q("linear_mass", Field(gt=0))
+PositiveMass = _q("mass", Field(gt=0))
+NonNegMass = _q("mass", Field(ge=0))
+PositiveDensity = _q("density", Field(gt=0))
+PositiveViscosity = _q("viscosity", Field(gt=0))
+PositivePressure = _q("pressure", Field(gt=0))
+PositiveModulus = _q("modulus", Field(gt=0))
+Force = _q("force")
+NonNegForce = _q("force", Field(ge=0))
+PositiveTime = _q("time", Field(gt=0))
+NonNegTime = _q("time", Field(ge=0))
+NonNegSpeed = _q("speed", Field(ge=0))
+RotarySpeed = _q("rotary_speed")
+NonNegFlow = _q("flow_rate", Field(ge=0))
+NonNegFrequency = _q("frequency", Field(ge=0))
+PositiveStiffness = _q("stiffness", Field(gt=0))
+PositiveInertia = _q("inertia", Field(gt=0))
+PositivePower = _q("power", Field(gt=0))
+AngularSpeedPos = _q("angular_speed", Field(gt=0))
+NonNegTorque = _q("torque", Field(ge=0))
+Fraction = Annotated[float, Field(ge=0, le=1)]
+
+
+class Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", validate_default=True)
+
+
+# --------------------------------------------------------------------------- trajectory
+class Survey(Strict):
+    md: list[Length]
+    inclination: list[Angle]
+    azimuth: list[Angle]
+
+
+class BuildSection(Strict):
+    rate: Dogleg = Field(description="build rate, deg/30 m (negative to drop)")
+    to_inclination: Angle | None = None
+    length: PositiveLength | None = None
+    azimuth: Angle | None = Field(None, description="azimuth of the build plane, deg")
+
+
+class TurnSection(Strict):
+    rate: Dogleg = Field(description="azimuth change per length, deg/30 m")
+    to_azimuth: Angle | None = None
+    length: PositiveLength | None = None
+
+
+class Section(Strict):
+    """One of vertical / hold / build / turn."""
+
+    vertical: PositiveLength | None = None
+    hold: PositiveLength | None = None
+    build: BuildSection | None = None
+    turn: TurnSection | None = None
+
+
+class Trajectory(Strict):
+    survey: Survey | None = None
+    survey_file: str | None = None
+    sections: list[Section] | None = None
+
+
+# --------------------------------------------------------------------------- wellbore
+class Friction(Strict):
+    static: Annotated[float, Field(ge=0, le=2)]
+    kinetic: Annotated[float, Field(ge=0, le=2)]
+
+
+class WellboreSection(Strict):
+    type: Literal["cased", "open"]
+    bottom_md: PositiveLength
+    inner_diameter: PositiveLength | None = Field(None, description="casing ID (cased)")
+    diameter: PositiveLength | None = Field(None, description="hole diameter (open)")
+    friction: Friction | None = Field(
+        None, description="default cased 0.24/0.20, open 0.30/0.25 (static/kinetic)"
+    )
+
+
+class Fluid(Strict):
+    density: PositiveDensity = 1150.0
+    viscosity: PositiveViscosity = 0.02
+
+
+class Material(Strict):
+    youngs_modulus: PositiveModulus = 207e9
+    shear_modulus: PositiveModulus = 79.3e9
+    density: PositiveDensity = 7850.0
+
+
+# --------------------------------------------------------------------------- string
+class _Tubular(Strict):
+    length: PositiveLength
+    od: PositiveLength
+    id: PositiveLength | None = Field(None, description="bore; None for a solid body")
+    linear_mass: PositiveLinearMass | None = Field(
+        None, description="kg/m including tool joints; default steel tube mass"
+    )
+    tool_joint_od: PositiveLength | None = None
+    name: str | None = None
+
+
+class DrillPipe(_Tubular):
+    type: Literal["drill_pipe"]
+
+
+class HWDP(_Tubular):
+    type: Literal["hwdp"]
+
+
+class Collar(_Tubular):
+    type: Literal["collar"]
+
+
+class Stabilizer(_Tubular):
+    type: Literal["stabilizer"]
+    length: PositiveLength = 1.5
+    blade_diameter: PositiveLength | None = Field(None, description="default: hole diameter")
+
+
+class Agitator(_Tubular):
+    type: Literal["agitator"]
+    frequency: NonNegFrequency | None = Field(None, description="overrides the flow law")
+    force_amplitude: NonNegForce | None = Field(None, description="overrides the flow law")
+    frequency_per_flow: _q("frequency_per_flow", Field(ge=0)) = 508.0
+    force_per_flow_squared: _q("force_per_flow_squared", Field(ge=0)) = 4.0e7
+    mean_force: Force = 0.0
+    force_table: str | None = None
+
+
+class ShockTool(_Tubular):
+    type: Literal["shock_tool"]
+    stiffness: PositiveStiffness | None = Field(None, description="spring rate, N/m")
+
+
+class MudMotor(_Tubular):
+    type: Literal["mud_motor"]
+    displacement_per_rev: _q("displacement_per_rev", Field(gt=0)) = 0.015
+    efficiency: Annotated[float, Field(gt=0, le=1)] = 0.8
+    stall_pressure: PositivePressure = 4.0e6
+    leakage_resistance: _q("hydraulic_resistance", Field(gt=0)) = 6.35e8
+    rotor_inertia: PositiveInertia = 2.0
+
+
+class Bit(Strict):
+    type: Literal["bit"]
+    diameter: PositiveLength
+    length: PositiveLength = 0.3
+    mass: PositiveMass | None = Field(None, description="default: half a solid steel cylinder")
+    name: str | None = None
+
+
+Component = Annotated[
+    Union[DrillPipe, HWDP, Collar, Stabilizer, Agitator, ShockTool, MudMotor, Bit],
+    Field(discriminator="type"),
+]
+COMPONENT_TYPES = (
+    "drill_pipe", "hwdp", "collar", "agitator", "shock_tool", "mud_motor", "stabilizer", "bit",
+)
+
+
+# --------------------------------------------------------------------------- machinery
+class BitRock(Strict):
+    model: Literal["yigit", "detournay", "spring"] = "yigit"
+    contact_stiffness: PositiveStiffness = 1.0e8
+    contact_damping_ratio: Annotated[float, Field(ge=0)] = 0.2
+    undulation_amplitude: NonNegLength = 0.0
+    undulation_lobes: Annotated[int, Field(ge=0)] = 3
+    torque_coefficient: NonNegLength = Field(0.0239, description="mu_b0 * R_b, m")
+    b1: Annotated[float, Field(ge=0)] = 1.91
+    b2: Annotated[float, Field(ge=0)] = 8.5
+    b3: Annotated[float, Field(ge=0)] = 5.47
+    rop_coefficient: _q("rop_coefficient", Field(ge=0)) = 5.9e-9
+
+
+class TopDrive(Strict):
+    model: Literal["prescribed", "induction"] = "prescribed"
+    control: Literal["none", "pi", "soft_torque"] = "none"
+    inertia: PositiveInertia = 1000.0
+    ramp_time: NonNegTime = 2.0
+    rated_power: PositivePower = 600e3
+    poles: Annotated[int, Field(ge=2)] = 6
+    base_frequency: _q("frequency", Field(gt=0)) = 60.0
+    breakdown_torque_ratio: Annotated[float, Field(gt=1)] = 2.2
+    breakdown_slip_speed: AngularSpeedPos = 7.5
+    gear_ratio: Annotated[float, Field(gt=0)] = 8.5
+    torque_limit: NonNegTorque | None = None
+    kp: Annotated[float, Field(ge=0)] = 2.0e4
+    ki: Annotated[float, Field(ge=0)] = 1.0e4
+
+
+class Rig(Strict):
+    block_weight: NonNegForce = 0.0
+    hook_mass: PositiveMass = 20000.0
+    drill_line_stiffness: PositiveStiffness = 5.0e7
+    drill_line_damping_ratio: Annotated[float, Field(ge=0)] = 0.05
+
+
+class Operation(Strict):
+    mode: Literal["drilling", "rotating_off_bottom", "pick_up", "slack_off", "sliding"]
+    surface_rpm: RotarySpeed = 60.0
+    flow_rate: NonNegFlow = 0.0252
+    wob_setpoint: NonNegForce = 60000.0
+    trip_speed: NonNegSpeed = 0.2
+    bit_depth: PositiveLength | None = Field(None, description="default: hole depth")
+    ramp_time: NonNegTime = 2.0
+
+
+# --------------------------------------------------------------------------- simulation
+class Integrator(Strict):
+    method: Literal["fixed", "lsoda"] = "fixed"
+    dt: PositiveTime | None = Field(None, description="default: a safe fraction of the limit")
+    force: bool = Field(False, description="run a dt above the stable limit anyway")
+    rtol: Annotated[float, Field(gt=0)] = 1e-6
+    atol: Annotated[float, Field(gt=0)] = 1e-8
+
+
+class Output(Strict):
+    interval: PositiveTime = 0.01
+
+
+class Simulation(Strict):
+    duration: PositiveTime = 30.0
+    segment_length: PositiveLength = 30.0
+    integrator: Integrator = Integrator()
+    output: Output = Output()
+    friction_coupling: Literal["resultant", "independent"] = "resultant"
+    stick_band: _q("speed", Field(gt=0)) = 1.0e-4
+    asperity_deflection: PositiveLength = 5.0e-4
+    asperity_damping_ratio: Annotated[float, Field(ge=0)] = 1.0
+    material_damping_ratio: Annotated[float, Field(ge=0, le=1)] = 0.03
+    axial_damping_per_length: _q("damping_axial_per_length", Field(ge=0)) = 2.0
+    torsional_damping_per_length: _q("damping_torsional_per_length", Field(ge=0)) = 0.01
+    internal_mud_inertia: bool = True
+    normal_force_tension: Literal["average", "above"] = "average"
+
+
+class WellPlan(Strict):
+    name: str = "unnamed well"
+    description: str = ""
+    trajectory: Trajectory
+    wellbore: list[WellboreSection] = Field(min_length=1)
+    fluid: Fluid = Fluid()
+    material: Material = Material()
+    string: list[Component] = Field(min_length=1)
+    bit_rock: BitRock = BitRock()
+    top_drive: TopDrive = TopDrive()
+    rig: Rig = Rig()
+    operation: Operation
+    simulation: Simulation = Simulation()

@@ -1,0 +1,170 @@
+"""YAML parsing that remembers where every value came from.
+
+PyYAML's safe loader builds plain Python objects and forgets the positions. Here the
+document is composed into nodes first, every dotted path (``string.2.od``,
+``trajectory.survey.md.3``) is mapped to the 1-based line and column where it appears,
+and only then is the node tree constructed into Python objects with the safe
+constructor. One parse gives both the data and the positions.
+
+For a mapping entry the position is that of its key (the line a user would look at);
+for a list item it is the start of the item.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+
+import yaml
+from yaml.constructor import SafeConstructor
+from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
+
+from drillsim.errors import ConfigError, Problem
+
+PathLike = str | Sequence[object]
+
+_MERGE_TAG = "tag:yaml.org,2002:merge"
+
+
+def split_path(path: PathLike) -> tuple[str, ...]:
+    """Normalise a dotted string or a sequence of keys/indices to a tuple of strings."""
+    if isinstance(path, str):
+        return tuple(part for part in path.split(".") if part != "") if path else ()
+    return tuple(str(part) for part in path)
+
+
+def join_path(path: Iterable[object]) -> str:
+    """``("string", 2, "od")`` -> ``"string.2.od"``."""
+    return ".".join(str(part) for part in path)
+
+
+@dataclass
+class PositionMap:
+    """1-based (line, column) of every dotted path of one YAML document."""
+
+    positions: dict[tuple[str, ...], tuple[int, int]] = field(default_factory=dict)
+
+    def exact(self, path: PathLike) -> tuple[int, int] | None:
+        """Position of `path` itself, or None when the document does not contain it."""
+        return self.positions.get(split_path(path))
+
+    def locate(self, path: PathLike) -> tuple[int, int] | None:
+        """Position of `path`, or of its nearest parent that exists (missing keys)."""
+        parts = split_path(path)
+        for n in range(len(parts), -1, -1):
+            found = self.positions.get(parts[:n])
+            if found is not None:
+                return found
+        return None
+
+    def line_of(self, path: PathLike) -> int | None:
+        found = self.locate(path)
+        return found[0] if found else None
+
+    def column_of(self, path: PathLike) -> int | None:
+        found = self.locate(path)
+        return found[1] if found else None
+
+
+def _mark(node: Node, line_offset: int = 0) -> tuple[int, int]:
+    return node.start_mark.line + 1 + line_offset, node.start_mark.column + 1
+
+
+def _key_text(node: Node, constructor: SafeConstructor) -> str | None:
+    """The key of a mapping entry as it will appear in a dotted path."""
+    if isinstance(node, ScalarNode):
+        # resolve like the constructor will ("1" -> 1, "true" -> True), then str()
+        try:
+            return str(constructor.construct_object(node, deep=True))
+        except yaml.YAMLError:
+            return node.value
+    return None  # a complex key: no dotted path can name it
+
+
+def _walk(
+    node: Node,
+    path: tuple[str, ...],
+    out: dict[tuple[str, ...], tuple[int, int]],
+    duplicates: list[Problem],
+    active: set[int],
+    constructor: SafeConstructor,
+    offset: int,
+) -> None:
+    if id(node) in active:  # a recursive alias (&a [*a]): stop
+        return
+    active.add(id(node))
+    try:
+        if isinstance(node, MappingNode):
+            seen: dict[str, int] = {}
+            for key_node, value_node in node.value:
+                if key_node.tag == _MERGE_TAG:
+                    continue  # merged keys keep no position of their own; parents stand in
+                key = _key_text(key_node, constructor)
+                if key is None:
+                    continue
+                child = path + (key,)
+                line, column = _mark(key_node, offset)
+                if key in seen:
+                    duplicates.append(
+                        Problem(
+                            path=join_path(child),
+                            message=f"duplicate key '{key}' (first given on line {seen[key]}); "
+                            "YAML keeps only the last one",
+                            line=line,
+                            column=column,
+                        )
+                    )
+                seen[key] = line
+                out[child] = (line, column)
+                _walk(value_node, child, out, duplicates, active, constructor, offset)
+        elif isinstance(node, SequenceNode):
+            for index, item in enumerate(node.value):
+                child = path + (str(index),)
+                out[child] = _mark(item, offset)
+                _walk(item, child, out, duplicates, active, constructor, offset)
+    finally:
+        active.discard(id(node))
+
+
+def yaml_error_problem(exc: yaml.YAMLError) -> Problem:
+    """A Problem with the line and column of a YAML syntax error."""
+    mark = getattr(exc, "problem_mark", None) or getattr(exc, "context_mark", None)
+    parts = [
+        getattr(exc, "context", None),
+        getattr(exc, "problem", None),
+    ]
+    text = "; ".join(str(p) for p in parts if p) or str(exc)
+    line = mark.line + 1 if mark is not None else None
+    column = mark.column + 1 if mark is not None else None
+    return Problem(path="", message=f"YAML syntax error: {text}", line=line, column=column)
+
+
+def parse_yaml(
+    text: str, source: str | None = None, line_offset: int = 0
+) -> tuple[object, PositionMap, list[Problem]]:
+    """Parse one YAML document safely.
+
+    Returns ``(data, positions, problems)``; `problems` holds duplicate keys (YAML would
+    silently keep the last one). A syntax error raises ConfigError with its line and
+    column. `line_offset` is added to every line: the line of the text's first line in
+    an enclosing file, less one (a plan embedded in a study file as a block scalar).
+    """
+    loader = yaml.SafeLoader(text)
+    try:
+        try:
+            node = loader.get_single_node()
+            positions = PositionMap()
+            duplicates: list[Problem] = []
+            if node is None:
+                return None, positions, duplicates
+            positions.positions[()] = _mark(node, line_offset)
+            _walk(node, (), positions.positions, duplicates, set(), SafeConstructor(), line_offset)
+            data = loader.construct_document(node)
+        except yaml.YAMLError as exc:
+            problem = yaml_error_problem(exc)
+            if problem.line is not None:
+                problem.line += line_offset
+            raise ConfigError([problem], source) from None
+    finally:
+        loader.dispose()
+    return data, positions, duplicates

@@ -1,0 +1,36 @@
+"""Numba kernels: SI floats and flat float64 arrays only.
+
+Nothing in this package imports pydantic, h5py, typer or a config object (a test checks
+it). Each module is one physical sub-model; `step` assembles them into the fixed-step
+loop and `rhs` into the smooth right-hand side for LSODA.
+
+Compiled kernels are cached on disk (`cache=True`). Numba checks only the timestamp of
+a function's own file, so a kernel that inlines a changed kernel from another file
+would be served stale; the cache folder is therefore keyed by a hash of all kernel
+sources (unless NUMBA_CACHE_DIR is set by the user).
+"""
+
+import hashlib
+import os
+from pathlib import Path
+
+
+def _cache_dir() -> Path:
+    here = Path(__file__).parent
+    digest = hashlib.sha256()
+    for source in sorted(here.glob("*.py")):
+        digest.update(source.name.encode())
+        digest.update(source.read_bytes())
+    base = Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache"))
+    return base / "drillsim" / "numba" / digest.hexdigest()[:16]
+
+
+if not os.environ.get("NUMBA_CACHE_DIR"):
+    import numba
+
+    try:
+        folder = _cache_dir()
+        folder.mkdir(parents=True, exist_ok=True)
+        numba.config.CACHE_DIR = str(folder)
+    except OSError:  # read-only home: fall back to numba's default (__pycache__)
+        pass

@@ -1,0 +1,229 @@
+"""Validated well plan -> SI segment bundle (MODEL.md 3.1), built once.
+
+Conversions from plan units (deg, rpm, deg/30 m) to SI happen here and nowhere else.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from drillsim.config.schema import WellPlan
+from drillsim.segments import G_ACCEL, SegmentBundle
+from drillsim.trajectory import Trajectory, trajectory_from_config
+
+DEG = math.pi / 180.0
+RPM = 2.0 * math.pi / 60.0  # rad/s per rpm
+
+DEFAULT_FRICTION = {"cased": (0.24, 0.20), "open": (0.30, 0.25)}  # MODEL.md 9 [DEF]
+
+
+@dataclass
+class PlacedComponent:
+    """A string component placed in the hole (top to bottom)."""
+
+    index: int
+    type: str
+    md_top: float
+    md_bottom: float
+    od: float
+    id: float
+    linear_mass: float  # kg/m
+    contact_radius: float  # m
+
+
+def hole_depth(plan: WellPlan) -> float:
+    return float(plan.wellbore[-1].bottom_md)
+
+
+def bit_depth(plan: WellPlan) -> float:
+    return float(plan.operation.bit_depth if plan.operation.bit_depth is not None else hole_depth(plan))
+
+
+def _section_at(plan: WellPlan, md: float):
+    for section in plan.wellbore:
+        if md <= section.bottom_md + 1e-9:
+            return section
+    return plan.wellbore[-1]
+
+
+def section_diameter(section) -> float:
+    d = section.inner_diameter if section.type == "cased" else section.diameter
+    return float(d if d is not None else (section.diameter or section.inner_diameter))
+
+
+def section_friction(section) -> tuple[float, float]:
+    if section.friction is not None:
+        return float(section.friction.static), float(section.friction.kinetic)
+    return DEFAULT_FRICTION[section.type]
+
+
+def component_length(component) -> float:
+    return float(component.length)
+
+
+def place_string(plan: WellPlan, depth: float | None = None) -> list[PlacedComponent]:
+    """Place the components with the bit at `depth` (default: the plan's bit depth).
+
+    The top component is lengthened or shortened so that the string reaches from the
+    surface to the bit: pipe added or removed at the top, as on a rig.
+    """
+    depth = bit_depth(plan) if depth is None else float(depth)
+    lengths = [component_length(c) for c in plan.string]
+    below_top = sum(lengths[1:])
+    lengths[0] = depth - below_top
+    if lengths[0] <= 0:
+        raise ValueError(
+            f"the components below the top one are {below_top:.1f} m long, "
+            f"longer than the bit depth {depth:.1f} m"
+        )
+    rho_s = plan.material.density
+    placed = []
+    md = 0.0
+    for index, (component, length) in enumerate(zip(plan.string, lengths)):
+        if component.type == "bit":
+            od = float(component.diameter)
+            bore = 0.0
+            mass = component.mass
+            if mass is None:
+                # default: half of a solid steel cylinder of the bit's gauge and length
+                mass = 0.5 * rho_s * math.pi / 4 * od**2 * length
+            linear_mass = mass / length
+            contact_radius = od / 2
+        else:
+            od = float(component.od)
+            bore = float(component.id or 0.0)
+            area = math.pi / 4 * (od**2 - bore**2)
+            # default linear mass: the steel tube
+            linear_mass = float(component.linear_mass or rho_s * area)
+            if component.type == "stabilizer":
+                blade = component.blade_diameter
+                if blade is None:
+                    blade = section_diameter(_section_at(plan, md + length / 2))
+                contact_radius = float(blade) / 2
+            elif component.tool_joint_od is not None:
+                contact_radius = float(component.tool_joint_od) / 2
+            else:
+                contact_radius = od / 2
+        placed.append(PlacedComponent(index, component.type, md, md + length, od, bore,
+                                      linear_mass, contact_radius))
+        md += length
+    return placed
+
+
+def _wrap_pi(a: np.ndarray) -> np.ndarray:
+    return (a + np.pi) % (2 * np.pi) - np.pi
+
+
+def build_bundle(plan: WellPlan, trajectory: Trajectory, depth: float | None = None,
+                 segment_length: float | None = None) -> SegmentBundle:
+    """Discretise the placed string into segments and compute every SI property.
+
+    Each component is split into round(L / segment_length) (at least 1) equal segments;
+    the bit is rigid: its mass and inertia join the last node, its length the last
+    segment's span (not its compliance).
+    """
+    seg_len = float(segment_length or plan.simulation.segment_length)
+    placed = place_string(plan, depth)
+    E = plan.material.youngs_modulus
+    G = plan.material.shear_modulus
+    rho_s = plan.material.density
+    rho_f = plan.fluid.density
+    include_mud = plan.simulation.internal_mud_inertia
+
+    rows = []  # (comp, md_top, md_bottom, stiffness_length)
+    bit = None
+    for comp in placed:
+        if comp.type == "bit":
+            bit = comp
+            continue
+        length = comp.md_bottom - comp.md_top
+        n_seg = max(1, int(round(length / seg_len)))
+        edges = np.linspace(comp.md_top, comp.md_bottom, n_seg + 1)
+        for a, b in zip(edges[:-1], edges[1:]):
+            rows.append([comp, float(a), float(b), float(b - a)])
+    if not rows:
+        raise ValueError("the string has no tubular above the bit")
+    extra_mass = 0.0
+    extra_inertia = 0.0
+    if bit is not None:
+        rows[-1][2] = bit.md_bottom  # the last segment's span reaches the bit face
+        extra_mass = bit.linear_mass * (bit.md_bottom - bit.md_top)
+        # J = m r^2 / 2 of a disc of the bit radius
+        extra_inertia = 0.5 * extra_mass * (bit.od / 2) ** 2
+
+    n = len(rows)
+    md_top = np.array([r[1] for r in rows])
+    md_bottom = np.array([r[2] for r in rows])
+    stiff_len = np.array([r[3] for r in rows])
+    span = md_bottom - md_top
+    od = np.array([r[0].od for r in rows])
+    bore = np.array([r[0].id for r in rows])
+    lin_mass = np.array([r[0].linear_mass for r in rows])
+    r_c = np.array([r[0].contact_radius for r in rows])
+    comp_index = np.array([r[0].index for r in rows], dtype=np.int64)
+
+    top = trajectory.at(md_top)
+    bottom = trajectory.at(md_bottom)
+    mid = trajectory.at(0.5 * (md_top + md_bottom))
+    t_top = trajectory.unit_tangent(md_top)
+    t_bot = trajectory.unit_tangent(md_bottom)
+    cos_dl = np.clip(np.einsum("ij,ij->i", t_top, t_bot), -1.0, 1.0)
+    cross = np.linalg.norm(np.cross(t_top, t_bot), axis=1)
+    dogleg = np.arctan2(cross, cos_dl)
+
+    inc_top = np.asarray(top.inc_deg) * DEG
+    inc_bot = np.asarray(bottom.inc_deg) * DEG
+    azi_top = np.asarray(top.azi_deg) * DEG
+    azi_bot = np.asarray(bottom.azi_deg) * DEG
+    # azimuth is undefined on a vertical station: take the other end's
+    azi_top = np.where(inc_top < 1e-9, azi_bot, azi_top)
+    azi_bot = np.where(inc_bot < 1e-9, azi_top, azi_bot)
+
+    # A = pi/4 (OD^2 - ID^2);  I_p = pi/32 (OD^4 - ID^4)
+    area = np.pi / 4 * (od**2 - bore**2)
+    polar = np.pi / 32 * (od**4 - bore**4)
+    mass_steel = lin_mass * stiff_len
+    mud_inside = rho_f * np.pi / 4 * bore**2 * stiff_len if include_mud else 0.0 * stiff_len
+    mass = mass_steel + mud_inside
+    # J = rho_s I_p L, weighted by the tool-joint mass ratio m' / (rho_s A)
+    inertia = rho_s * polar * stiff_len * (lin_mass / (rho_s * area))
+    mass[-1] += extra_mass
+    mass_steel[-1] += extra_mass
+    inertia[-1] += extra_inertia
+    # k_a = E A / L ;  k_t = G I_p / L
+    k_axial = E * area / stiff_len
+    k_torsion = G * polar / stiff_len
+    # W_air = m' g L ;  W_b = W_air (1 - rho_f / rho_s)  (same mud inside and outside)
+    weight_air = mass_steel * G_ACCEL
+    weight_buoyed = weight_air * (1.0 - rho_f / rho_s)
+
+    sections = [_section_at(plan, m) for m in 0.5 * (md_top + md_bottom)]
+    hole = np.array([section_diameter(s) for s in sections])
+    cased = np.array([1.0 if s.type == "cased" else 0.0 for s in sections])
+    fr = np.array([section_friction(s) for s in sections])
+
+    return SegmentBundle(
+        md_top=md_top, md_bottom=md_bottom, length=span,
+        inc_top=inc_top, inc_bottom=inc_bot, inc_mean=np.asarray(mid.inc_deg) * DEG,
+        azi_top=azi_top, azi_bottom=azi_bot, azi_mean=np.asarray(mid.azi_deg) * DEG,
+        dinc=inc_bot - inc_top, dazi=_wrap_pi(azi_bot - azi_top), dogleg=dogleg,
+        tvd_bottom=np.asarray(bottom.tvd, dtype=float),
+        od=od, id=bore, area=area, polar_moment=polar, contact_radius=r_c,
+        hole_diameter=hole, cased=cased, mu_static=fr[:, 0].copy(), mu_kinetic=fr[:, 1].copy(),
+        mass=mass, mass_steel=mass_steel, inertia=inertia, k_axial=k_axial, k_torsion=k_torsion,
+        weight_air=weight_air, weight_buoyed=weight_buoyed, component_index=comp_index,
+        component_types=[c.type for c in plan.string],
+        fluid_density=rho_f, fluid_viscosity=plan.fluid.viscosity, youngs_modulus=E,
+        shear_modulus=G, steel_density=rho_s, gravity=G_ACCEL,
+        bit_depth=float(md_bottom[-1]), hole_depth=hole_depth(plan),
+        bit_diameter=float(bit.od) if bit is not None else float(od[-1]),
+    )
+
+
+def bundle_from_loaded(loaded, **kwargs) -> tuple[SegmentBundle, Trajectory]:
+    """Trajectory and bundle of a LoadedPlan (drillsim.config.loader)."""
+    trajectory = trajectory_from_config(loaded.plan.trajectory, loaded.base_dir)
+    return build_bundle(loaded.plan, trajectory, **kwargs), trajectory

@@ -1,0 +1,228 @@
+"""Model + solver + output stream: one simulation run (STYLE.md item 1, middle layer).
+
+The run is chunked: the jitted solver advances a chunk of output samples, Python
+writes them to HDF5, reports progress and checks for interruption. Memory does not
+grow with the duration. SIGINT/SIGTERM, a non-finite state or an I/O failure close
+the file readable with complete = false.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import signal
+import time as _time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+
+from drillsim import layout as L
+from drillsim.errors import ConfigError, OutputError, Problem, SimulationInterrupted, SolverError
+from drillsim.model import Model, build_model
+from drillsim.output import RunWriter, check_writable
+from drillsim.params import build_bundle
+from drillsim.solvers.fixed import Chunk, FixedStepSolver
+from drillsim.stability import choose_step, model_step_limit
+from drillsim.trajectory import trajectory_from_config
+
+CHUNK_WALL_TARGET = 0.25  # s of wall time per chunk (progress and interrupt latency)
+
+
+@dataclass
+class RunResult:
+    path: Path
+    complete: bool
+    simulated_time: float
+    wall_time: float
+    dt: float
+    n_nodes: int
+    energy: dict = field(default_factory=dict)
+
+    @property
+    def realtime_factor(self) -> float:
+        return self.simulated_time / self.wall_time if self.wall_time > 0 else math.inf
+
+
+class _Interrupt(Exception):
+    pass
+
+
+def prepare(loaded) -> Model:
+    """Trajectory, bundle and kernel arrays of a loaded plan."""
+    plan = loaded.plan
+    trajectory = trajectory_from_config(plan.trajectory, loaded.base_dir)
+    bundle = build_bundle(plan, trajectory)
+    return build_model(plan, trajectory, bundle)
+
+
+def make_solver(model: Model):
+    plan = model.plan
+    integ = plan.simulation.integrator
+    limit = model_step_limit(model)
+    interval = plan.simulation.output.interval
+    if integ.method == "lsoda":
+        from drillsim.solvers.lsoda import LsodaSolver
+
+        return LsodaSolver(model, interval, rtol=integ.rtol, atol=integ.atol), limit
+    try:
+        dt, every = choose_step(integ.dt, limit, interval, force=integ.force)
+    except ValueError as exc:
+        raise ConfigError([Problem("simulation.integrator.dt", str(exc))]) from None
+    return FixedStepSolver(model, dt, every), limit
+
+
+def energy_audit(energy_row: np.ndarray, mech0: float) -> dict:
+    """Energy balance (MODEL.md V14) from the cumulative work terms at one sample.
+
+    residual = delta(KE + U) - (W_td + W_block + W_ag + W_grav + W_motor
+                                - D_friction - D_damping - W_bit)
+    """
+    e = energy_row
+    inputs = e[L.E_TOP_DRIVE] + e[L.E_BLOCK] + e[L.E_AGITATOR] + e[L.E_GRAVITY] + e[L.E_MOTOR]
+    losses = e[L.E_FRICTION] + e[L.E_DAMPING] + e[L.E_BIT]
+    delta = e[L.N_E] - mech0
+    residual = delta - (inputs - losses)
+    scale = sum(abs(e[k]) for k in (L.E_TOP_DRIVE, L.E_BLOCK, L.E_AGITATOR, L.E_GRAVITY, L.E_MOTOR))
+    return {
+        "input_work": float(scale),
+        "dissipated": float(losses),
+        "mechanical_energy_change": float(delta),
+        "residual": float(residual),
+        "relative_residual": float(abs(residual) / scale) if scale > 0 else 0.0,
+    }
+
+
+def run(loaded, output: Path, overwrite: bool = False,
+        progress: Callable[[float, float], None] | None = None,
+        duration: float | None = None) -> RunResult:
+    """Simulate the loaded plan and stream the histories to `output` (HDF5)."""
+    output = Path(output)
+    try:
+        check_writable(output, overwrite)
+    except FileExistsError as exc:
+        raise OutputError(str(exc)) from None
+    except OSError as exc:
+        raise OutputError(f"cannot write {output}: {exc}") from None
+    model = prepare(loaded)
+    solver, limit = make_solver(model)
+    plan = model.plan
+    duration = float(duration if duration is not None else plan.simulation.duration)
+    interval = solver.sample_interval
+    n_total = int(round(duration / interval))
+    settings = {
+        "method": solver.name,
+        "dt": getattr(solver, "dt", None),
+        "output_interval": interval,
+        "stable_time_step": limit.stable_time_step,
+        "rtol": plan.simulation.integrator.rtol if solver.name == "lsoda" else None,
+        "atol": plan.simulation.integrator.atol if solver.name == "lsoda" else None,
+        "friction_coupling": plan.simulation.friction_coupling,
+    }
+    resolved = model.resolved_parameters()
+    resolved["integrator"] = settings
+    try:
+        writer = RunWriter.create(output, model.bundle.md_node, loaded.text, resolved, settings,
+                                  motor=model.motor, agitator=model.agitator_node >= 0)
+    except OSError as exc:
+        raise OutputError(f"cannot create {output}: {exc}") from None
+
+    bit_md0 = model.bundle.bit_depth
+    x_bit0 = model.y0[model.n - 1]
+
+    def write(chunk: Chunk) -> None:
+        bit_depth = bit_md0 + (chunk.out[L.O_BIT_POS] - x_bit0)
+        writer.append(chunk.time, chunk.out, chunk.onode, chunk.energy, chunk.energy[:, -1],
+                      bit_depth)
+
+    first = solver.initial_sample()
+    mech0 = float(first.energy[0, -1])
+    write(first)
+
+    old_handlers = {}
+
+    def on_signal(signum, frame):
+        raise _Interrupt()
+
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        try:
+            old_handlers[sig] = signal.signal(sig, on_signal)
+        except ValueError:  # not in the main thread
+            pass
+
+    wall0 = _time.perf_counter()
+    done = 0
+    chunk_samples = max(1, min(200, n_total))
+    last_energy = first.energy[0]
+    status_error: SolverError | None = None
+    interrupted = False
+    try:
+        while done < n_total:
+            m = min(chunk_samples, n_total - done)
+            t_chunk = _time.perf_counter()
+            chunk = solver.run_chunk(m)
+            write(chunk)
+            done += len(chunk.time)
+            if len(chunk.time):
+                last_energy = chunk.energy[-1]
+            if chunk.status != 0:
+                t_fail = float(chunk.time[-1]) if len(chunk.time) else 0.0
+                md = (f" at node {chunk.node} (MD {model.bundle.md_node[chunk.node]:.1f} m)"
+                      if chunk.node >= 0 else " in a surface state")
+                status_error = SolverError(
+                    f"the state became non-finite at t = {t_fail:.4f} s{md}; "
+                    f"try a smaller simulation.integrator.dt", time=t_fail, node=chunk.node)
+                break
+            elapsed = _time.perf_counter() - t_chunk
+            if elapsed > 0:
+                # aim for CHUNK_WALL_TARGET of wall time per chunk
+                rate = m / elapsed
+                chunk_samples = int(min(max(1, rate * CHUNK_WALL_TARGET), 5000))
+            if progress is not None:
+                progress(done * interval, duration)
+    except _Interrupt:
+        interrupted = True
+    except OSError as exc:
+        wall = _time.perf_counter() - wall0
+        try:
+            writer.finish(False, {"error": f"I/O error: {exc}", "wall_time_s": wall})
+        except Exception:
+            pass
+        raise SolverError(f"writing {output} failed: {exc}") from None
+    finally:
+        for sig, handler in old_handlers.items():
+            signal.signal(sig, handler)
+    wall = _time.perf_counter() - wall0
+    audit = energy_audit(last_energy, mech0)
+    complete = status_error is None and not interrupted
+    attrs = {
+        "wall_time_s": wall,
+        "simulated_time_s": done * interval,
+        "realtime_factor": (done * interval / wall) if wall > 0 else 0.0,
+        "energy_audit": json.dumps(audit),
+        "warnings": json.dumps(_warnings(audit)),
+    }
+    if status_error is not None:
+        attrs["error"] = str(status_error)
+    if interrupted:
+        attrs["error"] = "interrupted"
+    writer.finish(complete, attrs)
+    if status_error is not None:
+        raise status_error
+    if interrupted:
+        raise SimulationInterrupted(f"interrupted at t = {done * interval:.3f} s; "
+                                    f"{output} kept with complete = false")
+    return RunResult(output, complete, done * interval, wall, getattr(solver, "dt", 0.0),
+                     model.n, audit)
+
+
+ENERGY_TOLERANCE = 0.005  # relative residual of the energy audit (MODEL.md V14)
+
+
+def _warnings(audit: dict) -> list[str]:
+    out = []
+    if audit["relative_residual"] > ENERGY_TOLERANCE:
+        out.append(f"energy residual {audit['relative_residual']:.2%} of the input work exceeds "
+                   f"{ENERGY_TOLERANCE:.1%}: the step may be too large")
+    return out

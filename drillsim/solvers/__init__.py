@@ -1,0 +1,5 @@
+"""Integrators as strategies: each produces chunks of output samples for the writer.
+
+`fixed`: the jitted symplectic-Euler loop with local implicit contacts (default).
+`lsoda`: scipy's LSODA on the smooth right-hand side, banded Jacobian (verification).
+"""

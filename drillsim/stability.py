@@ -1,0 +1,70 @@
+"""Time-step limit of the fixed-step integrator (drillsim.kernels.step).
+
+The structural chains are explicit (symplectic Euler), so the step must satisfy
+h < (2 / omega_max) (sqrt(1 + zeta^2) - zeta), the limit of symplectic Euler for a
+damped oscillator of frequency omega_max and damping ratio zeta, where omega_max is the
+highest natural frequency of the axial chain (hook on the drill line, string nodes) or
+of the torsional chain (quill held at its prescribed speed). The stiff local elements
+(asperity springs, bit contact, bit-torque slope, motor rotor) are implicit and do not
+enter. The default step is SAFETY x the limit.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from drillsim.modes import highest_angular_frequency
+
+SAFETY = 0.5  # default dt as a fraction of the stability limit
+
+
+@dataclass
+class StepLimit:
+    stable_time_step: float  # s
+    omega_max_axial: float  # rad/s
+    omega_max_torsional: float  # rad/s
+    default_dt: float  # s
+
+    def as_dict(self) -> dict:
+        return self.__dict__.copy()
+
+
+def step_limit(bundle, hook_mass: float, drill_line_stiffness: float,
+               material_damping_ratio: float) -> StepLimit:
+    mass = np.concatenate([[hook_mass], bundle.mass])
+    k = np.concatenate([[drill_line_stiffness], bundle.k_axial])
+    w_ax = highest_angular_frequency(mass, k)
+    w_t = highest_angular_frequency(bundle.inertia, bundle.k_torsion)
+    # a spring damper c = 2 zeta sqrt(k m) damps the highest chain mode with at most 2 zeta
+    zeta = min(2.0 * material_damping_ratio, 1.0)
+    factor = math.sqrt(1.0 + zeta * zeta) - zeta
+    limit = 2.0 / max(w_ax, w_t) * factor
+    return StepLimit(limit, w_ax, w_t, SAFETY * limit)
+
+
+def model_step_limit(model) -> StepLimit:
+    plan = model.plan
+    return step_limit(model.bundle, plan.rig.hook_mass, plan.rig.drill_line_stiffness,
+                      plan.simulation.material_damping_ratio)
+
+
+def choose_step(requested: float | None, limit: StepLimit, output_interval: float,
+                force: bool = False) -> tuple[float, int]:
+    """(dt, steps per output sample): dt divides the output interval exactly.
+
+    Raises ValueError when `requested` exceeds the stable limit and force is False.
+    """
+    if requested is not None and requested > limit.stable_time_step and not force:
+        raise ValueError(
+            f"simulation.integrator.dt = {requested:.3g} s is above the stable limit "
+            f"{limit.stable_time_step:.3g} s of this string (highest chain frequency "
+            f"{max(limit.omega_max_axial, limit.omega_max_torsional) / (2 * math.pi):.0f} Hz); "
+            f"use dt <= {limit.stable_time_step:.3g} s (default {limit.default_dt:.3g} s) "
+            f"or set simulation.integrator.force: true"
+        )
+    target = requested if requested is not None else limit.default_dt
+    every = max(1, int(math.ceil(output_interval / target - 1e-9)))
+    return output_interval / every, every

@@ -1,0 +1,122 @@
+"""Unit parsing at the edge of the program (pint).
+
+Every scalar in a well plan may be a plain number or a string with units. Plain numbers
+are read in the field's *plan unit*: SI for everything, except survey angles (deg),
+rotary speeds (rpm) and build/turn rates (deg/30 m), which follow drilling practice.
+`to_plan_unit` returns a float in that plan unit; `drillsim.params` converts the plan
+units to strict SI (rad, rad/s) once, when the parameter bundle is built.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from functools import lru_cache
+
+import pint
+
+_DEFINITIONS = [
+    "ppg = pound / gallon",
+    "gpm = gallon / minute",
+    "bpm = barrel / minute",
+    "sg = 1000 kg / m**3 = SG",
+    "lbf_ft = foot * force_pound = ftlbf",
+    "klbf = 1000 * force_pound",
+]
+
+
+@lru_cache(maxsize=1)
+def registry() -> pint.UnitRegistry:
+    ureg = pint.UnitRegistry(autoconvert_offset_to_baseunit=True)
+    for line in _DEFINITIONS:
+        ureg.define(line)
+    return ureg
+
+
+class UnitParseError(ValueError):
+    """A value could not be read as a quantity of the expected dimension."""
+
+
+# "10 deg/30m" -> "10 deg/(30 m)": pint would otherwise read it as (10 deg/30)*m.
+_PER_NUMBER = re.compile(r"/\s*([0-9.]+(?:[eE][-+]?[0-9]+)?)\s*([A-Za-z_][A-Za-z_0-9]*)")
+
+# plan unit of each quantity kind, and a human example for error messages
+PLAN_UNITS: dict[str, tuple[str, str]] = {
+    "length": ("m", "'4.5 in', '30 ft' or a number in m"),
+    "angle": ("deg", "'90 deg' or a number in deg"),
+    "dogleg": ("deg / m", "'3 deg/30m', '1 deg/100ft' or a number in deg/30 m"),
+    "linear_mass": ("kg / m", "'16.6 lb/ft' or a number in kg/m"),
+    "mass": ("kg", "'20 t', '40000 lb' or a number in kg"),
+    "density": ("kg / m**3", "'9.6 ppg', '1.15 sg' or a number in kg/m3"),
+    "viscosity": ("Pa * s", "'20 cP' or a number in Pa s"),
+    "pressure": ("Pa", "'580 psi', '4 MPa' or a number in Pa"),
+    "modulus": ("Pa", "'207 GPa' or a number in Pa"),
+    "force": ("N", "'60 kN', '13.5 klbf' or a number in N"),
+    "torque": ("N * m", "'10 kN*m', '7000 ft*lbf' or a number in N m"),
+    "time": ("s", "'30 s', '2 min' or a number in s"),
+    "speed": ("m / s", "'0.2 m/s', '20 m/h' or a number in m/s"),
+    "rotary_speed": ("rpm", "'60 rpm' or a number in rpm"),
+    "flow_rate": ("m**3 / s", "'400 gpm', '1500 L/min' or a number in m3/s"),
+    "frequency": ("Hz", "'16 Hz' or a number in Hz"),
+    "stiffness": ("N / m", "'5e7 N/m' or a number in N/m"),
+    "torsional_stiffness": ("N * m / rad", "a number in N m/rad"),
+    "inertia": ("kg * m**2", "a number in kg m2"),
+    "power": ("W", "'600 kW', '800 hp' or a number in W"),
+    "frequency_per_flow": ("Hz / (m**3 / s)", "'0.032 Hz/gpm' or a number in Hz/(m3/s)"),
+    "force_per_flow_squared": ("N / (m**3 / s)**2", "a number in N/(m3/s)^2"),
+    "damping_axial_per_length": ("N * s / m**2", "a number in N s/m per m"),
+    "damping_torsional_per_length": ("N * m * s / rad / m", "a number in N m s/rad per m"),
+    "rop_coefficient": ("m / N / rad", "a number in m/(N rad)"),
+    "hydraulic_resistance": ("Pa * s / m**3", "a number in Pa s/m3"),
+    "displacement_per_rev": ("m**3", "'4 gal' or a number in m3 per revolution"),
+    "angular_speed": ("rad / s", "'7.5 rad/s' or a number in rad/s"),
+}
+
+
+# plan units that are a multiple of a pint unit: deg/30 m is 30 x deg/m
+_PLAN_SCALE = {"dogleg": 30.0}
+
+
+def to_plan_unit(value: object, kind: str) -> float:
+    """Read `value` (number or unit string) as a quantity of `kind`, in its plan unit.
+
+    Raises UnitParseError with a message that says what would be valid.
+    """
+    unit, example = PLAN_UNITS[kind]
+    if isinstance(value, bool):
+        raise UnitParseError(f"expected a {kind.replace('_', ' ')} ({example}), got {value!r}")
+    if isinstance(value, (int, float)):
+        result = float(value)
+    elif isinstance(value, str):
+        text = _PER_NUMBER.sub(lambda m: f"/({m.group(1)} {m.group(2)})", value.strip())
+        ureg = registry()
+        try:
+            quantity = ureg.Quantity(text)
+        except Exception as exc:  # pint raises several types for unparsable text
+            raise UnitParseError(
+                f"cannot read {value!r} as a {kind.replace('_', ' ')}: {exc}; use {example}"
+            ) from None
+        if not isinstance(quantity, pint.Quantity):
+            result = float(quantity)
+        elif quantity.dimensionless and not ureg.Quantity(1, unit).dimensionless:
+            # a bare number given as a string, e.g. "0.2": read in the plan unit
+            result = float(quantity.to("dimensionless").magnitude)
+        else:
+            try:
+                result = float(quantity.to(unit).magnitude) * _PLAN_SCALE.get(kind, 1.0)
+            except pint.DimensionalityError:
+                raise UnitParseError(
+                    f"{value!r} has the wrong dimension for a {kind.replace('_', ' ')} "
+                    f"({quantity.dimensionality}); use {example}"
+                ) from None
+    else:
+        raise UnitParseError(f"expected a {kind.replace('_', ' ')} ({example}), got {value!r}")
+    if not math.isfinite(result):
+        raise UnitParseError(f"{value!r} is not a finite number")
+    return result
+
+
+def si_factor(unit: str) -> float:
+    """Factor that converts a number in `unit` to SI base units (used for field data)."""
+    ureg = registry()
+    return float(ureg.Quantity(1.0, unit).to_base_units().magnitude)
