@@ -1,0 +1,163 @@
+#!/usr/bin/env python
+"""Benchmark of drillsim on this machine; prints the figures the README quotes.
+
+For the shipped horizontal example at 30 m and 10 m segments: nodes, dt, real-time
+factor (simulated seconds per wall second), fixed steps per second and node updates
+per second, peak memory of the run; compile time cold (empty numba cache) and cached;
+wall time of whole CLI commands from a fresh process (validate, torque-drag, a 1 s run);
+torque-drag on 10,000 segments.
+
+Usage:  python scripts/bench.py [--duration 20] [--json]
+Each timed simulation runs in its own process (single core: NUMBA_NUM_THREADS=1).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+PLAN = ROOT / "configs" / "horizontal_well.yaml"
+
+RUN_ONE = r"""
+import json, resource, sys, time
+t0 = time.perf_counter()
+from pathlib import Path
+from drillsim.config.loader import load_plan
+from drillsim import simulation
+from drillsim.stability import model_step_limit
+plan, seg, duration, out, mode = sys.argv[1], sys.argv[2], float(sys.argv[3]), sys.argv[4], sys.argv[5]
+overrides = [f"simulation.segment_length={seg}", f"operation.mode={mode}"]
+loaded = load_plan(plan, overrides)
+t_load = time.perf_counter()
+# compile (or load from cache) with a tiny run first
+short = load_plan(plan, overrides + ["simulation.duration=0.02"])
+simulation.run(short, Path(out), overwrite=True)
+t_compiled = time.perf_counter()
+result = simulation.run(loaded, Path(out), overwrite=True)
+peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+model = simulation.prepare(loaded)
+print(json.dumps({
+    "nodes": result.n_nodes, "dt": result.dt,
+    "stable_dt": model_step_limit(model).stable_time_step,
+    "simulated": result.simulated_time, "wall": result.wall_time,
+    "realtime_factor": result.realtime_factor,
+    "steps_per_s": result.simulated_time / result.dt / result.wall_time,
+    "node_updates_per_s": result.simulated_time / result.dt / result.wall_time * result.n_nodes,
+    "first_call_s": t_compiled - t_load, "import_and_load_s": t_load - t0,
+    "peak_memory_mb": peak,
+    "energy_relative_residual": result.energy["relative_residual"],
+}))
+"""
+
+TD_10K = r"""
+import time, numpy as np
+from drillsim.segments import SegmentBundle
+from drillsim.torque_drag import torque_drag
+n = 10000
+L = np.full(n, 0.287)
+s = np.cumsum(L); top = s - L
+inc = np.clip((s - 1100.0) / 171.887, 0.0, np.pi / 2)
+inc_top = np.clip((top - 1100.0) / 171.887, 0.0, np.pi / 2)
+z = np.zeros(n)
+b = SegmentBundle(md_top=top, md_bottom=s, length=L, inc_top=inc_top, inc_bottom=inc,
+    inc_mean=0.5 * (inc + inc_top), azi_top=z, azi_bottom=z, azi_mean=z, dinc=inc - inc_top,
+    dazi=z, dogleg=inc - inc_top, tvd_bottom=s, od=z + 0.1143, id=z + 0.09718,
+    area=z + 2.844e-3, polar_moment=z + 8e-6, contact_radius=z + 0.079, hole_diameter=z + 0.2223,
+    cased=z, mu_static=z + 0.3, mu_kinetic=z + 0.25, mass=L * 27.4, mass_steel=L * 27.4,
+    inertia=L * 0.077, k_axial=5.9e8 / L, k_torsion=6.3e5 / L, weight_air=L * 268.8,
+    weight_buoyed=L * 229.4, component_index=np.zeros(n, dtype=np.int64))
+torque_drag(b)
+t0 = time.perf_counter()
+for _ in range(10):
+    torque_drag(b)
+print((time.perf_counter() - t0) / 10)
+"""
+
+
+def run_py(code: str, *args: str, env: dict | None = None) -> str:
+    proc = subprocess.run([sys.executable, "-c", code, *args], capture_output=True, text=True,
+                          env=env, check=False)
+    if proc.returncode != 0:
+        raise SystemExit(f"benchmark step failed:\n{proc.stderr}")
+    return proc.stdout.strip().splitlines()[-1]
+
+
+def timed(cmd: list[str], env: dict) -> float:
+    t0 = time.perf_counter()
+    proc = subprocess.run(cmd, capture_output=True, text=True, env=env, check=False)
+    wall = time.perf_counter() - t0
+    if proc.returncode != 0:
+        raise SystemExit(f"{' '.join(cmd)} failed:\n{proc.stderr}")
+    return wall
+
+
+def machine() -> str:
+    cpu = platform.processor() or platform.machine()
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    return f"{cpu}, {os.cpu_count()} cores, Python {platform.python_version()}, {platform.system()}"
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--duration", type=float, default=20.0, help="simulated seconds per run")
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+    args = parser.parse_args()
+    env = dict(os.environ, NUMBA_NUM_THREADS="1")
+    results: dict = {"machine": machine(), "duration": args.duration}
+    with tempfile.TemporaryDirectory() as tmp:
+        out = str(Path(tmp) / "bench.h5")
+        cold_env = dict(env, NUMBA_CACHE_DIR=str(Path(tmp) / "numba-cold"))
+        cold = json.loads(run_py(RUN_ONE, str(PLAN), "30", "0.1", out, "rotating_off_bottom",
+                                 env=cold_env))
+        cached = json.loads(run_py(RUN_ONE, str(PLAN), "30", "0.1", out, "rotating_off_bottom",
+                                   env=cold_env))
+        results["compile_cold_s"] = cold["first_call_s"]
+        results["compile_cached_s"] = cached["first_call_s"]
+        for seg in ("30", "10"):
+            for mode in ("rotating_off_bottom", "drilling"):
+                r = json.loads(run_py(RUN_ONE, str(PLAN), seg, str(args.duration), out, mode,
+                                      env=env))
+                results[f"seg{seg}_{mode}"] = r
+        exe = str(Path(sys.executable).parent / "drillsim")
+        results["cli_validate_s"] = timed([exe, "validate", str(PLAN)], env)
+        results["cli_torque_drag_s"] = timed([exe, "torque-drag", str(PLAN)], env)
+        results["cli_run_1s_s"] = timed([exe, "run", str(PLAN), "-o", out, "--overwrite",
+                                         "--duration", "1", "--quiet"], env)
+        results["torque_drag_10k_segments_s"] = float(run_py(TD_10K, env=env))
+    if args.json:
+        print(json.dumps(results, indent=2))
+        return
+    print(f"machine: {results['machine']}")
+    print(f"numba compile of the run kernels: cold {results['compile_cold_s']:.1f} s, "
+          f"cached {results['compile_cached_s']:.2f} s")
+    print(f"{'case':<34}{'nodes':>6}{'dt ms':>8}{'RT x':>8}{'steps/s':>10}"
+          f"{'node-upd/s':>12}{'mem MB':>8}{'E res':>9}")
+    for seg in ("30", "10"):
+        for mode in ("rotating_off_bottom", "drilling"):
+            r = results[f"seg{seg}_{mode}"]
+            print(f"{seg + ' m segments, ' + mode:<34}{r['nodes']:>6}{r['dt'] * 1e3:>8.3f}"
+                  f"{r['realtime_factor']:>8.0f}{r['steps_per_s']:>10.0f}"
+                  f"{r['node_updates_per_s']:>12.3g}{r['peak_memory_mb']:>8.0f}"
+                  f"{r['energy_relative_residual']:>9.1e}")
+    print(f"CLI from a fresh process: validate {results['cli_validate_s']:.2f} s, "
+          f"torque-drag {results['cli_torque_drag_s']:.2f} s, run of 1 s "
+          f"{results['cli_run_1s_s']:.2f} s")
+    print(f"torque-drag on 10,000 segments: {results['torque_drag_10k_segments_s'] * 1e3:.1f} ms")
+
+
+if __name__ == "__main__":
+    main()
