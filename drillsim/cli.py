@@ -182,6 +182,7 @@ def run(
 
     Example: drillsim run configs/horizontal_well.yaml -o run.h5 --set operation.surface_rpm=80
     """
+    previous_sigterm = _sigterm_as_interrupt()
     try:
         from drillsim import simulation
         from drillsim.summary import summarize
@@ -209,6 +210,8 @@ def run(
         if isinstance(exc, typer.Exit):
             raise
         _fail(exc)
+    finally:
+        _restore_sigterm(previous_sigterm)
     data["output"] = str(result.path)
     data["n_nodes"] = result.n_nodes
     data["dt"] = result.dt
@@ -219,6 +222,28 @@ def run(
              f"{result.wall_time:.2f} s wall, {result.realtime_factor:.0f}x real time, "
              f"{result.n_nodes} nodes, dt {result.dt * 1e3:.3f} ms)")
         typer.echo(_summary_text(data))
+
+
+def _raise_interrupt(signum, frame):
+    raise KeyboardInterrupt
+
+
+def _sigterm_as_interrupt():
+    """SIGTERM while the plan loads (before simulation.run takes the signals over) ends
+    the command with exit code 130 like SIGINT, not killed by the signal."""
+    import signal
+
+    try:
+        return signal.signal(signal.SIGTERM, _raise_interrupt)
+    except ValueError:  # not in the main thread
+        return None
+
+
+def _restore_sigterm(previous) -> None:
+    import signal
+
+    if previous is not None:
+        signal.signal(signal.SIGTERM, previous)
 
 
 def _stderr_console():

@@ -22,11 +22,15 @@ X_ROCK = 5  # rock-face position in the bit's coordinate, m
 FEED_INT = 6  # autodriller integral of the surface-WOB error, N s
 TH_ROTOR = 7  # mud-motor rotor (and bit) rotation, rad
 W_ROTOR = 8  # rad/s
-N_EXTRA = 9
+TD_INT = 9  # top-drive speed-loop integral of the speed error, rad
+TD_TORQUE = 10  # top-drive drive torque at the quill (lag state of pi/soft_torque), N m
+TD_TLP = 11  # low-pass of the surface torque (soft_torque), N m
+N_EXTRA = 12
 
 EXTRA_NAMES = ("hook_position", "hook_velocity", "top_drive_rotation",
                "top_drive_angular_velocity", "block_position", "rock_face_position",
-               "autodriller_integral", "rotor_rotation", "rotor_angular_velocity")
+               "autodriller_integral", "rotor_rotation", "rotor_angular_velocity",
+               "top_drive_speed_integral", "top_drive_torque", "surface_torque_lowpass")
 
 # node parameter rows: NP[row, i]
 NP_M = 0  # axial mass, kg
@@ -92,7 +96,19 @@ SP_PDM_DPMAX = 39  # Pa
 SP_PDM_JR = 40  # rotor + bit inertia, kg m2
 SP_FLOW = 41  # m3/s
 SP_T_START = 42  # not used by kernels; reserved
-N_SP = 43
+SP_TD_CONTROL = 43  # 0 none (open-loop V/f), 1 pi, 2 soft_torque
+SP_TD_POLE_PAIRS = 44
+SP_TD_FBASE = 45  # base (rated) supply frequency, Hz
+SP_TD_TB = 46  # breakdown torque at the motor shaft, N m
+SP_TD_SLIP_B = 47  # breakdown slip speed, rad/s (mechanical, motor shaft)
+SP_TD_NG = 48  # gearbox ratio motor : quill
+SP_TD_TLIM = 49  # torque limit at the quill, N m (0: none)
+SP_TD_KP = 50  # speed-loop proportional gain at the quill, N m s/rad
+SP_TD_KI = 51  # speed-loop integral gain, N m/rad
+SP_TD_TAU_E = 52  # drive torque lag, s
+SP_TD_Z = 53  # characteristic torsional impedance of the top pipe, N m s/rad
+SP_TD_TF = 54  # soft_torque low-pass time constant, s
+N_SP = 55
 
 # energy accumulators E[k] (J), integrated in the kernel
 E_TOP_DRIVE = 0  # work of the top drive on the string

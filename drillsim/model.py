@@ -21,11 +21,6 @@ from drillsim.trajectory import Trajectory
 
 BHA_EXCLUDED = ("drill_pipe", "hwdp")
 
-# autodriller defaults [DEF]: 10 kN of surface-WOB error feeds the block at 2 mm/s
-AUTODRILLER_KP = 2.0e-7  # m/s per N
-AUTODRILLER_KI = 4.0e-8  # m/s per N s
-AUTODRILLER_FEED_MAX = 0.02  # m/s
-
 BIT_MODELS = {"off_bottom": 0.0, "yigit": 1.0, "spring": 2.0}
 BLOCK_HOLD, BLOCK_VELOCITY, BLOCK_AUTODRILLER = 0.0, 1.0, 2.0
 
@@ -55,6 +50,7 @@ class Model:
     motor: bool = False
     static_wob: float = 0.0
     off_bottom_hookload: float = 0.0
+    bit_stuck_speed: float = 0.05  # rad/s, below which the bit counts as stuck
     notes: list[str] = field(default_factory=list)
 
     @property
@@ -73,6 +69,7 @@ class Model:
             "motor": self.motor,
             "scalars": sp,
             "static_wob": self.static_wob,
+            "bit_stuck_speed": self.bit_stuck_speed,
             "off_bottom_hookload": self.off_bottom_hookload,
             "segment_md_bottom": self.bundle.md_bottom.tolist(),
             "segment_mass": self.bundle.mass.tolist(),
@@ -123,9 +120,94 @@ def node_parameters(plan: WellPlan, bundle: SegmentBundle) -> np.ndarray:
     return NP
 
 
+TD_MODELS = {"prescribed": 0.0, "induction": 1.0}
+TD_CONTROLS = {"none": 0.0, "pi": 1.0, "soft_torque": 2.0}
+
+
+def characteristic_impedance(bundle: SegmentBundle) -> float:
+    """Z_c = J' c_t = sqrt(k_t L * J / L) of the top segment, N m s/rad (torsional waves)."""
+    return float(math.sqrt(bundle.k_torsion[0] * bundle.length[0] * bundle.inertia[0]
+                           / bundle.length[0]))
+
+
+def _top_drive_parameters(plan: WellPlan, bundle: SegmentBundle, SP: np.ndarray,
+                          sliding: bool) -> None:
+    td = plan.top_drive
+    # sliding: the top drive is locked (prescribed zero speed)
+    SP[L.SP_TD_MODEL] = 0.0 if sliding else TD_MODELS[td.model]
+    SP[L.SP_TD_CONTROL] = TD_CONTROLS[td.control]
+    pole_pairs = td.poles / 2
+    SP[L.SP_TD_POLE_PAIRS] = pole_pairs
+    SP[L.SP_TD_FBASE] = td.base_frequency
+    # rated torque at synchronous speed of the base frequency: T_r = P / (2 pi f / p)
+    rated_torque = td.rated_power / (2.0 * math.pi * td.base_frequency / pole_pairs)
+    SP[L.SP_TD_TB] = td.breakdown_torque_ratio * rated_torque
+    SP[L.SP_TD_SLIP_B] = td.breakdown_slip_speed
+    SP[L.SP_TD_NG] = td.gear_ratio
+    SP[L.SP_TD_TLIM] = td.torque_limit or 0.0
+    SP[L.SP_TD_KP] = td.kp
+    SP[L.SP_TD_KI] = td.ki
+    SP[L.SP_TD_TAU_E] = td.torque_lag
+    SP[L.SP_TD_Z] = td.soft_torque_impedance or characteristic_impedance(bundle)
+    SP[L.SP_TD_TF] = td.soft_torque_filter
+
+
+def available_quill_torque(SP: np.ndarray, quill_speed: float) -> float:
+    """Breakdown torque at the quill for the VFD frequency of `quill_speed`, N m."""
+    f_s = SP[L.SP_TD_POLE_PAIRS] * SP[L.SP_TD_NG] * abs(quill_speed) / (2.0 * math.pi)
+    t_b = SP[L.SP_TD_TB]
+    if f_s > SP[L.SP_TD_FBASE]:
+        t_b *= (SP[L.SP_TD_FBASE] / f_s) ** 2
+    limit = SP[L.SP_TD_NG] * t_b
+    if SP[L.SP_TD_TLIM] > 0:
+        limit = min(limit, SP[L.SP_TD_TLIM])
+    return float(limit)
+
+
 def _component_node(bundle: SegmentBundle, component_index: int) -> int:
     nodes = np.nonzero(bundle.component_index == component_index)[0]
     return int(nodes[-1]) if nodes.size else -1
+
+
+def _check_operating_point(plan: WellPlan, bundle: SegmentBundle, SP: np.ndarray,
+                           on_bottom: bool, motor: bool) -> None:
+    """Inputs that validate field by field but cannot run: ConfigError (exit 2)."""
+    from drillsim.errors import ConfigError, Problem
+    from drillsim.torque_drag import torque_drag
+
+    op = plan.operation
+    problems = []
+    static = torque_drag(bundle)
+    hanging = float(static.rotating_hookload)
+    if on_bottom and op.wob_setpoint >= hanging:
+        problems.append(Problem(
+            "operation.wob_setpoint",
+            f"{op.wob_setpoint / 1e3:.1f} kN is not below the string's buoyed hanging weight "
+            f"{hanging / 1e3:.1f} kN (the off-bottom hookload without the block); "
+            f"lower the set point"))
+    if on_bottom and motor and op.flow_rate <= 0:
+        problems.append(Problem(
+            "operation.flow_rate",
+            "a mud motor drives the bit only with flow: give a flow rate > 0 (e.g. '400 gpm') "
+            "or replace the mud_motor by a collar"))
+    if SP[L.SP_TD_MODEL] == 1.0 and op.surface_rpm != 0:
+        omega = op.surface_rpm * RPM
+        need = float(static.off_bottom_torque)
+        if on_bottom and not motor:
+            # torque on bit at the set WOB, at the peak of the bit friction law
+            need += op.wob_setpoint * plan.bit_rock.torque_coefficient * 2.5
+        need += plan.simulation.torsional_damping_per_length * float(bundle.length.sum()) * abs(omega)
+        have = available_quill_torque(SP, omega)
+        if need >= have:
+            problems.append(Problem(
+                "top_drive",
+                f"no stable operating point at {op.surface_rpm:g} rpm: the string needs about "
+                f"{need / 1e3:.1f} kN m at the quill, the induction top drive gives at most "
+                f"{have / 1e3:.1f} kN m there (breakdown torque x gear ratio, field weakening "
+                f"above the base frequency, torque limit); raise top_drive.rated_power, "
+                f"breakdown_torque_ratio or gear_ratio, or lower operation.surface_rpm"))
+    if problems:
+        raise ConfigError(problems)
 
 
 def build_model(plan: WellPlan, trajectory: Trajectory, bundle: SegmentBundle | None = None) -> Model:
@@ -184,9 +266,11 @@ def build_model(plan: WellPlan, trajectory: Trajectory, bundle: SegmentBundle | 
     SP[L.SP_S0] = br.undulation_amplitude
     SP[L.SP_NB] = br.undulation_lobes
     SP[L.SP_WOB_SET] = op.wob_setpoint
-    SP[L.SP_KP_AD] = AUTODRILLER_KP
-    SP[L.SP_KI_AD] = AUTODRILLER_KI
-    SP[L.SP_FEED_MAX] = AUTODRILLER_FEED_MAX
+    ad = op.autodriller
+    SP[L.SP_KP_AD] = ad.wob_gain
+    SP[L.SP_KI_AD] = ad.integral_gain
+    SP[L.SP_FEED_MAX] = ad.max_feed_rate
+    _top_drive_parameters(plan, bundle, SP, sliding)
 
     # agitator: F = F0 + Fa sin(2 pi f t); direct values override the flow laws
     agitator_node = -1
@@ -216,6 +300,8 @@ def build_model(plan: WellPlan, trajectory: Trajectory, bundle: SegmentBundle | 
             SP[L.SP_PDM_JR] = component.rotor_inertia
     SP[L.SP_FLOW] = op.flow_rate
 
+    _check_operating_point(plan, bundle, SP, on_bottom, motor)
+
     # ---- static initial state (friction-free equilibrium, springs pre-stretched)
     static_wob = op.wob_setpoint if on_bottom else 0.0
     f = static_tension(bundle, static_wob)
@@ -239,4 +325,13 @@ def build_model(plan: WellPlan, trajectory: Trajectory, bundle: SegmentBundle | 
     return Model(plan=plan, bundle=bundle, trajectory=trajectory, NP=NP, SP=SP, y0=y0,
                  fs0=fs0, mode=op.mode, bit_model=bit_model, agitator_node=agitator_node,
                  motor=motor, static_wob=static_wob, off_bottom_hookload=off_bottom_hookload,
-                 notes=notes)
+                 bit_stuck_speed=_stuck_speed(plan), notes=notes)
+
+
+def _stuck_speed(plan: WellPlan) -> float:
+    """Bit speed below which the bit is on the static (rising) branch of its law, rad/s."""
+    br = plan.bit_rock
+    if br.model == "yigit" and br.b3 > 0:
+        # peak of tanh(b1 W) + b2 W/(1 + b3 W^2) is near W = 1/sqrt(b3)
+        return 1.0 / math.sqrt(br.b3)
+    return 0.05

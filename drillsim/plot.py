@@ -5,10 +5,9 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-import h5py
 import numpy as np
 
-from drillsim.summary import RunFileError
+from drillsim.summary import RunFileError, open_run
 
 RPM = 60.0 / (2.0 * math.pi)
 
@@ -22,14 +21,13 @@ def plot_run(path: Path | str, output: Path | str) -> Path:
     import matplotlib.pyplot as plt
 
     path = Path(path)
-    try:
-        f = h5py.File(path, "r")
-    except OSError as exc:
-        raise RunFileError(f"cannot open {path} as a drillsim run: {exc}") from None
+    f = open_run(path)
     with f:
-        if "time" not in f:
-            raise RunFileError(f"{path} is not a drillsim run file")
+        if "time" not in f or "string/md" not in f:
+            raise RunFileError(f"{path} is not a drillsim run file (no /time or /string/md)")
         t = f["time"][:]
+        if t.size == 0:
+            raise RunFileError(f"{path} holds no samples")
         series = [
             ("bit/angular_velocity", RPM, "bit speed (rpm)"),
             ("bit/weight_on_bit", 1e-3, "WOB (kN)"),

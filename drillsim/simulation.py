@@ -45,8 +45,38 @@ class RunResult:
         return self.simulated_time / self.wall_time if self.wall_time > 0 else math.inf
 
 
-class _Interrupt(Exception):
-    pass
+class _StopSignals:
+    """SIGINT/SIGTERM during a run. Once armed (from the creation of the output file
+    on) a signal only sets `signum`, which the run loop checks between chunks, so an
+    HDF5 write is never cut in half and no exception is raised inside library code
+    (where it may be swallowed, e.g. by a weakref callback). Before that, during the
+    set-up (JIT compilation may take a while), it also raises KeyboardInterrupt."""
+
+    def __init__(self):
+        self.signum: int | None = None
+        self.armed = False
+        self._old: dict = {}
+
+    def _handler(self, signum, frame):
+        self.signum = signum
+        if not self.armed:
+            raise KeyboardInterrupt
+
+    @property
+    def name(self) -> str:
+        return signal.Signals(self.signum).name if self.signum is not None else ""
+
+    def __enter__(self) -> "_StopSignals":
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            try:
+                self._old[sig] = signal.signal(sig, self._handler)
+            except ValueError:  # not in the main thread
+                pass
+        return self
+
+    def __exit__(self, *exc) -> None:
+        for sig, handler in self._old.items():
+            signal.signal(sig, handler)
 
 
 def prepare(loaded) -> Model:
@@ -79,19 +109,21 @@ def energy_audit(energy_row: np.ndarray, mech0: float) -> dict:
     residual = delta(KE + U) - (W_td + W_block + W_ag + W_grav + W_motor
                                 - D_friction - D_damping - W_bit)
     """
-    e = energy_row
-    inputs = e[L.E_TOP_DRIVE] + e[L.E_BLOCK] + e[L.E_AGITATOR] + e[L.E_GRAVITY] + e[L.E_MOTOR]
-    losses = e[L.E_FRICTION] + e[L.E_DAMPING] + e[L.E_BIT]
-    delta = e[L.N_E] - mech0
-    residual = delta - (inputs - losses)
-    scale = sum(abs(e[k]) for k in (L.E_TOP_DRIVE, L.E_BLOCK, L.E_AGITATOR, L.E_GRAVITY, L.E_MOTOR))
-    return {
-        "input_work": float(scale),
-        "dissipated": float(losses),
-        "mechanical_energy_change": float(delta),
-        "residual": float(residual),
-        "relative_residual": float(abs(residual) / scale) if scale > 0 else 0.0,
-    }
+    e = np.asarray(energy_row, dtype=float)
+    with np.errstate(invalid="ignore", over="ignore"):  # a failed run: inf/nan, no warning
+        inputs = e[L.E_TOP_DRIVE] + e[L.E_BLOCK] + e[L.E_AGITATOR] + e[L.E_GRAVITY] + e[L.E_MOTOR]
+        losses = e[L.E_FRICTION] + e[L.E_DAMPING] + e[L.E_BIT]
+        delta = e[L.N_E] - mech0
+        residual = delta - (inputs - losses)
+        scale = sum(abs(e[k]) for k in (L.E_TOP_DRIVE, L.E_BLOCK, L.E_AGITATOR, L.E_GRAVITY,
+                                        L.E_MOTOR))
+        return {
+            "input_work": float(scale),
+            "dissipated": float(losses),
+            "mechanical_energy_change": float(delta),
+            "residual": float(residual),
+            "relative_residual": float(abs(residual) / scale) if scale > 0 else 0.0,
+        }
 
 
 def run(loaded, output: Path, overwrite: bool = False,
@@ -105,7 +137,21 @@ def run(loaded, output: Path, overwrite: bool = False,
         raise OutputError(str(exc)) from None
     except OSError as exc:
         raise OutputError(f"cannot write {output}: {exc}") from None
-    model = prepare(loaded)
+    with _StopSignals() as stop:
+        try:
+            return _run(loaded, output, progress, duration, stop)
+        except KeyboardInterrupt:
+            if stop.signum is None:
+                raise
+            raise SimulationInterrupted(f"interrupted ({stop.name}) before the simulation "
+                                        f"started; {output} not written") from None
+
+
+def _run(loaded, output: Path, progress, duration, stop: _StopSignals) -> RunResult:
+    try:
+        model = prepare(loaded)
+    except ValueError as exc:  # as drillsim.api: a plan the builders reject
+        raise ConfigError([Problem("", str(exc))], str(loaded.path)) from None
     solver, limit = make_solver(model)
     plan = model.plan
     duration = float(duration if duration is not None else plan.simulation.duration)
@@ -122,6 +168,9 @@ def run(loaded, output: Path, overwrite: bool = False,
     }
     resolved = model.resolved_parameters()
     resolved["integrator"] = settings
+    stop.armed = True  # from here on a signal only sets stop.signum (checked between chunks)
+    if stop.signum is not None:
+        raise KeyboardInterrupt
     try:
         writer = RunWriter.create(output, model.bundle.md_node, loaded.text, resolved, settings,
                                   motor=model.motor, agitator=model.agitator_node >= 0)
@@ -140,25 +189,13 @@ def run(loaded, output: Path, overwrite: bool = False,
     mech0 = float(first.energy[0, -1])
     write(first)
 
-    old_handlers = {}
-
-    def on_signal(signum, frame):
-        raise _Interrupt()
-
-    for sig in (signal.SIGINT, signal.SIGTERM):
-        try:
-            old_handlers[sig] = signal.signal(sig, on_signal)
-        except ValueError:  # not in the main thread
-            pass
-
     wall0 = _time.perf_counter()
     done = 0
     chunk_samples = max(1, min(200, n_total))
     last_energy = first.energy[0]
     status_error: SolverError | None = None
-    interrupted = False
     try:
-        while done < n_total:
+        while done < n_total and stop.signum is None:
             m = min(chunk_samples, n_total - done)
             t_chunk = _time.perf_counter()
             chunk = solver.run_chunk(m)
@@ -181,8 +218,6 @@ def run(loaded, output: Path, overwrite: bool = False,
                 chunk_samples = int(min(max(1, rate * CHUNK_WALL_TARGET), 5000))
             if progress is not None:
                 progress(done * interval, duration)
-    except _Interrupt:
-        interrupted = True
     except OSError as exc:
         wall = _time.perf_counter() - wall0
         try:
@@ -190,9 +225,7 @@ def run(loaded, output: Path, overwrite: bool = False,
         except Exception:
             pass
         raise SolverError(f"writing {output} failed: {exc}") from None
-    finally:
-        for sig, handler in old_handlers.items():
-            signal.signal(sig, handler)
+    interrupted = status_error is None and stop.signum is not None and done < n_total
     wall = _time.perf_counter() - wall0
     audit = energy_audit(last_energy, mech0)
     complete = status_error is None and not interrupted
@@ -206,12 +239,12 @@ def run(loaded, output: Path, overwrite: bool = False,
     if status_error is not None:
         attrs["error"] = str(status_error)
     if interrupted:
-        attrs["error"] = "interrupted"
+        attrs["error"] = f"interrupted ({stop.name})"
     writer.finish(complete, attrs)
     if status_error is not None:
         raise status_error
     if interrupted:
-        raise SimulationInterrupted(f"interrupted at t = {done * interval:.3f} s; "
+        raise SimulationInterrupted(f"interrupted ({stop.name}) at t = {done * interval:.3f} s; "
                                     f"{output} kept with complete = false")
     return RunResult(output, complete, done * interval, wall, getattr(solver, "dt", 0.0),
                      model.n, audit)

@@ -12,11 +12,30 @@ import numpy as np
 from drillsim.errors import DrillsimError
 
 RPM = 2.0 * math.pi / 60.0
-STUCK_SPEED = 0.05  # rad/s: a bit slower than this (0.5 rpm) counts as stuck
+STUCK_SPEED = 0.05  # rad/s: stuck-speed threshold when the run file names none
 
 
 class RunFileError(DrillsimError):
     exit_code = 2
+
+
+def open_run(path: Path) -> h5py.File:
+    """Open a run file read-only; RunFileError (exit 2) naming the problem otherwise."""
+    path = Path(path)
+    if not path.exists():
+        raise RunFileError(f"run file not found: {path}")
+    if path.is_dir():
+        raise RunFileError(f"{path} is a folder, not a drillsim run file")
+    try:
+        is_hdf5 = h5py.is_hdf5(path)
+    except OSError:
+        is_hdf5 = True  # let h5py.File below say what is wrong
+    if not is_hdf5:
+        raise RunFileError(f"{path} is not an HDF5 file (expected the output of drillsim run)")
+    try:
+        return h5py.File(path, "r")
+    except OSError as exc:
+        raise RunFileError(f"cannot open {path} as a drillsim run: {exc}") from None
 
 
 def _finite_or_none(x: float):
@@ -26,10 +45,7 @@ def _finite_or_none(x: float):
 def summarize(path: Path | str, start: float | None = None) -> dict:
     """Metrics over [start, end] (default: the last half of the run), SI units."""
     path = Path(path)
-    try:
-        f = h5py.File(path, "r")
-    except (OSError, FileNotFoundError) as exc:
-        raise RunFileError(f"cannot open {path} as a drillsim run: {exc}") from None
+    f = open_run(path)
     with f:
         if "time" not in f or "bit/weight_on_bit" not in f:
             raise RunFileError(f"{path} is not a drillsim run file (no /time or /bit group)")
@@ -56,6 +72,9 @@ def summarize(path: Path | str, start: float | None = None) -> dict:
         hl_zero = float(params.get("off_bottom_hookload", np.nan))
         on_bottom = params.get("bit_model", "off_bottom") != "off_bottom"
         surface_wob = hl_zero - hookload
+        # the bit counts as stuck below the speed of its friction law's peak: on the
+        # rising (static) branch (yigit: 1/sqrt(b3) = 0.43 rad/s)
+        stuck_speed = float(params.get("bit_stuck_speed", STUCK_SPEED))
         mean_speed = float(np.mean(omega))
         severity = (float(np.max(omega) - np.min(omega)) / (2.0 * abs(mean_speed))
                     if abs(mean_speed) > 1e-9 else math.inf)
@@ -77,7 +96,7 @@ def summarize(path: Path | str, start: float | None = None) -> dict:
             "bit_rpm_min": float(np.min(omega)) / RPM,
             "bit_rpm_max": float(np.max(omega)) / RPM,
             "stick_slip_severity": _finite_or_none(severity),
-            "bit_stuck_fraction": float(np.mean(np.abs(omega) < STUCK_SPEED)),
+            "bit_stuck_fraction": float(np.mean(np.abs(omega) < stuck_speed)),
             "bounce_fraction": float(np.mean(contact < 0.5)) if on_bottom else 0.0,
             "surface_wob_mean": surface_wob_mean,
             "weight_transfer_ratio": _finite_or_none(ratio),

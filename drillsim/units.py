@@ -70,11 +70,17 @@ PLAN_UNITS: dict[str, tuple[str, str]] = {
     "hydraulic_resistance": ("Pa * s / m**3", "a number in Pa s/m3"),
     "displacement_per_rev": ("m**3", "'4 gal' or a number in m3 per revolution"),
     "angular_speed": ("rad / s", "'7.5 rad/s' or a number in rad/s"),
+    "torsional_impedance": ("N * m * s / rad", "a number in N m s/rad"),
 }
 
 
 # plan units that are a multiple of a pint unit: deg/30 m is 30 x deg/m
 _PLAN_SCALE = {"dogleg": 30.0}
+
+
+def _article(kind: str) -> str:
+    words = kind.replace("_", " ")
+    return ("an " if words[0] in "aeiou" else "a ") + words
 
 
 def to_plan_unit(value: object, kind: str) -> float:
@@ -84,7 +90,7 @@ def to_plan_unit(value: object, kind: str) -> float:
     """
     unit, example = PLAN_UNITS[kind]
     if isinstance(value, bool):
-        raise UnitParseError(f"expected a {kind.replace('_', ' ')} ({example}), got {value!r}")
+        raise UnitParseError(f"expected {_article(kind)} ({example}), got {value!r}")
     if isinstance(value, (int, float)):
         result = float(value)
     elif isinstance(value, str):
@@ -94,7 +100,7 @@ def to_plan_unit(value: object, kind: str) -> float:
             quantity = ureg.Quantity(text)
         except Exception as exc:  # pint raises several types for unparsable text
             raise UnitParseError(
-                f"cannot read {value!r} as a {kind.replace('_', ' ')}: {exc}; use {example}"
+                f"cannot read {value!r} as {_article(kind)}: {exc}; use {example}"
             ) from None
         if not isinstance(quantity, pint.Quantity):
             result = float(quantity)
@@ -106,11 +112,11 @@ def to_plan_unit(value: object, kind: str) -> float:
                 result = float(quantity.to(unit).magnitude) * _PLAN_SCALE.get(kind, 1.0)
             except pint.DimensionalityError:
                 raise UnitParseError(
-                    f"{value!r} has the wrong dimension for a {kind.replace('_', ' ')} "
+                    f"{value!r} has the wrong dimension for {_article(kind)} "
                     f"({quantity.dimensionality}); use {example}"
                 ) from None
     else:
-        raise UnitParseError(f"expected a {kind.replace('_', ' ')} ({example}), got {value!r}")
+        raise UnitParseError(f"expected {_article(kind)} ({example}), got {value!r}")
     if not math.isfinite(result):
         raise UnitParseError(f"{value!r} is not a finite number")
     return result

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from typing import Annotated, Literal, Union
 
-from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, model_validator
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Field
 
 from drillsim.units import UnitParseError, to_plan_unit
 
@@ -210,19 +210,33 @@ class BitRock(Strict):
 
 
 class TopDrive(Strict):
-    model: Literal["prescribed", "induction"] = "prescribed"
+    """MODEL.md 6. `prescribed`: the quill follows the ramped set speed exactly;
+    `induction`: AC motor (Kloss curve) through a gearbox, with a drive control."""
+
+    model: Literal["prescribed", "induction"] = "induction"
     control: Literal["none", "pi", "soft_torque"] = "none"
-    inertia: PositiveInertia = 1000.0
-    ramp_time: NonNegTime = 2.0
+    inertia: PositiveInertia = Field(1000.0, description="at the quill, kg m2 [DEF]")
     rated_power: PositivePower = 600e3
-    poles: Annotated[int, Field(ge=2)] = 6
+    poles: Annotated[int, Field(ge=2, multiple_of=2)] = 6
     base_frequency: _q("frequency", Field(gt=0)) = 60.0
     breakdown_torque_ratio: Annotated[float, Field(gt=1)] = 2.2
-    breakdown_slip_speed: AngularSpeedPos = 7.5
+    breakdown_slip_speed: AngularSpeedPos = Field(7.5, description="at the motor shaft, rad/s")
     gear_ratio: Annotated[float, Field(gt=0)] = 8.5
-    torque_limit: NonNegTorque | None = None
-    kp: Annotated[float, Field(ge=0)] = 2.0e4
-    ki: Annotated[float, Field(ge=0)] = 1.0e4
+    torque_limit: NonNegTorque | None = Field(None, description="at the quill, N m")
+    kp: Annotated[float, Field(ge=0)] = Field(2.0e4, description="pi: N m s/rad at the quill")
+    ki: Annotated[float, Field(ge=0)] = Field(1.0e4, description="pi: N m/rad")
+    torque_lag: PositiveTime = Field(0.02, description="drive torque response, s")
+    soft_torque_impedance: _q("torsional_impedance", Field(gt=0)) | None = Field(
+        None, description="N m s/rad; default: the top pipe's sqrt(G rho) I_p")
+    soft_torque_filter: PositiveTime = Field(2.0, description="low-pass time constant, s")
+
+
+class Autodriller(Strict):
+    """PI loop from the surface-WOB error to the block feed speed, rate-limited."""
+
+    wob_gain: Annotated[float, Field(ge=0)] = Field(2.0e-7, description="m/s per N")
+    integral_gain: Annotated[float, Field(ge=0)] = Field(4.0e-8, description="m/s per N s")
+    max_feed_rate: _q("speed", Field(gt=0)) = Field(0.02, description="m/s")
 
 
 class Rig(Strict):
@@ -239,7 +253,8 @@ class Operation(Strict):
     wob_setpoint: NonNegForce = 60000.0
     trip_speed: NonNegSpeed = 0.2
     bit_depth: PositiveLength | None = Field(None, description="default: hole depth")
-    ramp_time: NonNegTime = 2.0
+    ramp_time: NonNegTime = Field(2.0, description="start-up ramp of speed and block, s")
+    autodriller: Autodriller = Autodriller()
 
 
 # --------------------------------------------------------------------------- simulation
@@ -266,7 +281,7 @@ class Simulation(Strict):
     asperity_damping_ratio: Annotated[float, Field(ge=0)] = 1.0
     material_damping_ratio: Annotated[float, Field(ge=0, le=1)] = 0.03
     axial_damping_per_length: _q("damping_axial_per_length", Field(ge=0)) = 2.0
-    torsional_damping_per_length: _q("damping_torsional_per_length", Field(ge=0)) = 0.01
+    torsional_damping_per_length: _q("damping_torsional_per_length", Field(ge=0)) = 0.05
     internal_mud_inertia: bool = True
     normal_force_tension: Literal["average", "above"] = "average"
 

@@ -34,6 +34,7 @@ from drillsim.kernels.friction import (
 )
 from drillsim.kernels.mud_motor import pdm_torque
 from drillsim.kernels.normal_force import soft_string_normal_force
+from drillsim.kernels.top_drive import induction_quill_torque, speed_loop_torque
 from drillsim.layout import (
     E_AGITATOR,
     E_BIT,
@@ -118,11 +119,28 @@ from drillsim.layout import (
     SP_PDM_RLEAK,
     SP_PDM_VR,
     SP_RAMP,
+    SP_TD_CONTROL,
+    SP_TD_FBASE,
+    SP_TD_KI,
+    SP_TD_KP,
+    SP_TD_MODEL,
+    SP_TD_NG,
+    SP_TD_POLE_PAIRS,
+    SP_TD_SLIP_B,
+    SP_TD_TAU_E,
+    SP_TD_TB,
+    SP_TD_TF,
+    SP_TD_TLIM,
+    SP_TD_Z,
+    SP_J_TD,
     SP_S0,
     SP_V_B,
     SP_WOB_SET,
     SP_ZETA_A,
     TH_ROTOR,
+    TD_INT,
+    TD_TLP,
+    TD_TORQUE,
     TH_TD,
     V_HOOK,
     W_ROTOR,
@@ -141,6 +159,64 @@ N_AUX = 9
 def top_drive_speed(t, SP):
     """Prescribed quill speed: the set point reached by a smooth ramp (rad/s)."""
     return SP[SP_OMEGA_SET] * smooth_ramp(t, SP[SP_RAMP])
+
+
+@kernel
+def top_drive_update(t, h, y, b, SP, tau0):
+    """Induction top drive (MODEL.md 6): new quill speed and the drive torque of the step.
+
+    J_td dw_q/dt = T_q - tau_0, with T_q from the Kloss curve (control none; its slope
+    taken implicitly) or from the speed loop with a first-order torque lag (pi,
+    soft_torque). Controller states are advanced in place.
+    """
+    w = y[b + W_TD]
+    j_td = SP[SP_J_TD]
+    n_g = SP[SP_TD_NG]
+    t_lim = SP[SP_TD_TLIM]
+    ramp = smooth_ramp(t, SP[SP_RAMP])
+    control = SP[SP_TD_CONTROL]
+    if control == 0.0:
+        # V/f: the supply frequency puts the synchronous speed at the set quill speed
+        f_s = SP[SP_TD_POLE_PAIRS] * n_g * SP[SP_OMEGA_SET] * ramp / (2.0 * math.pi)
+        t_q, slope = induction_quill_torque(w, f_s, SP[SP_TD_POLE_PAIRS], SP[SP_TD_TB],
+                                            SP[SP_TD_SLIP_B], SP[SP_TD_FBASE], n_g, t_lim)
+        # J (w' - w)/h = T_q + dT_q/dw (w' - w) - tau_0   (slope <= 0, implicit)
+        w_new = w + h * (t_q - tau0) / (j_td - h * slope)
+        t_drive = t_q + slope * (w_new - w)
+        y[b + TD_TORQUE] = t_drive
+        return w_new, t_drive
+    ref = SP[SP_OMEGA_SET] * ramp
+    if control == 2.0:
+        # soft torque: W_ref = W_set - (tau_0 - tau_lp)/Z_c ; tau_lp' = (tau_0 - tau_lp)/T_f
+        # engaged after the start-up ramp (the low-pass tracks tau_0 during it)
+        if t < SP[SP_RAMP]:
+            y[b + TD_TLP] = tau0
+        # the reduction is limited to half the set speed so the quill never stalls
+        cut = (tau0 - y[b + TD_TLP]) / SP[SP_TD_Z]
+        limit = 0.5 * abs(SP[SP_OMEGA_SET])
+        if cut > limit:
+            cut = limit
+        elif cut < -limit:
+            cut = -limit
+        ref -= cut
+        y[b + TD_TLP] += h * (tau0 - y[b + TD_TLP]) / SP[SP_TD_TF]
+    error = ref - w
+    t_max = t_lim
+    f_s = SP[SP_TD_POLE_PAIRS] * n_g * abs(ref) / (2.0 * math.pi)
+    t_break = n_g * SP[SP_TD_TB]
+    if f_s > SP[SP_TD_FBASE]:
+        t_break *= (SP[SP_TD_FBASE] / f_s) ** 2
+    if t_max <= 0.0 or t_max > t_break:
+        t_max = t_break
+    t_cmd, saturated = speed_loop_torque(error, y[b + TD_INT], SP[SP_TD_KP], SP[SP_TD_KI], t_max)
+    if saturated == 0.0:
+        y[b + TD_INT] += h * error  # anti-windup: integrate only when not saturated
+    # tau_e dT/dt = T_cmd - T  (exact for the step)
+    t_drive = y[b + TD_TORQUE]
+    t_drive += (1.0 - math.exp(-h / SP[SP_TD_TAU_E])) * (t_cmd - t_drive)
+    y[b + TD_TORQUE] = t_drive
+    w_new = w + h * (t_drive - tau0) / j_td
+    return w_new, t_drive
 
 
 @kernel
@@ -182,9 +258,14 @@ def step(y, fs, NP, SP, E, t, h, f, tau, v_old, w_old, aux):
     x_blk = y[b + X_BLOCK]
     hookload = hookload_now(y, n, SP)
     v_blk = block_velocity(t, y, n, SP, hookload)
-    w_td = top_drive_speed(t, SP)
-    w_td_new = top_drive_speed(t + h, SP)
-    y[b + W_TD] = w_td
+    prescribed = SP[SP_TD_MODEL] == 0.0
+    if prescribed:
+        w_td = top_drive_speed(t, SP)
+        w_td_new = top_drive_speed(t + h, SP)
+        y[b + W_TD] = w_td
+    else:
+        w_td = y[b + W_TD]
+        w_td_new = w_td
 
     # ---- spring forces (tension +) and torques (passed downhole) of every segment
     # f_i = k_a,i (x_i - x_{i-1}) + c_m,i (v_i - v_{i-1})
@@ -206,6 +287,11 @@ def step(y, fs, NP, SP, E, t, h, f, tau, v_old, w_old, aux):
         v_up = vi
         th_up = thi
         w_up = wi
+
+    # ---- top drive (induction): quill speed for the end of the step
+    t_drive = tau[0]
+    if not prescribed:
+        w_td_new, t_drive = top_drive_update(t, h, y, b, SP, tau[0])
 
     # ---- bit-rock interaction at the bottom node (rotor with a mud motor)
     ib = n - 1
@@ -355,8 +441,9 @@ def step(y, fs, NP, SP, E, t, h, f, tau, v_old, w_old, aux):
         v_up_n = y[n + i]
         w_up_o = w_old[i]
         w_up_n = y[3 * n + i]
-    # top drive: the prescribed quill does work tau_0 * omega_td on the string
-    E[E_TOP_DRIVE] += h * tau[0] * 0.5 * (w_td + w_td_new)
+    # top drive: the quill does work tau_0 w_td on the string (prescribed speed), or the
+    # motor does T_drive w_td on the quill inertia (induction)
+    E[E_TOP_DRIVE] += h * t_drive * 0.5 * (w_td + w_td_new)
 
     E[E_FRICTION] += e_fric
     E[E_GRAVITY] += e_grav
@@ -369,7 +456,10 @@ def step(y, fs, NP, SP, E, t, h, f, tau, v_old, w_old, aux):
         y[2 * n + i] += h * y[3 * n + i]
     y[b + V_HOOK] = v_hook_new
     y[b + X_HOOK] = x_hook + h * v_hook_new
-    y[b + TH_TD] += h * 0.5 * (w_td + w_td_new)
+    if prescribed:
+        y[b + TH_TD] += h * 0.5 * (w_td + w_td_new)
+    else:
+        y[b + TH_TD] += h * w_td_new
     y[b + W_TD] = w_td_new
     y[b + X_BLOCK] = x_blk + h * v_blk
     if SP[SP_BLOCK_MODE] == 2.0:
@@ -468,6 +558,9 @@ def mechanical_energy(y, NP, SP):
     if SP[SP_MOTOR] != 0.0:
         wr = y[b + W_ROTOR]
         e += 0.5 * SP[SP_PDM_JR] * wr * wr
+    if SP[SP_TD_MODEL] != 0.0:
+        wq = y[b + W_TD]
+        e += 0.5 * SP[SP_J_TD] * wq * wq
     return e
 
 

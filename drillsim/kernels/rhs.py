@@ -1,0 +1,529 @@
+"""Smooth right-hand side dy/dt of the string model, for the variable-step solver (LSODA).
+
+MODEL.md 3.4: a variable-step solver can be used only with smoothed friction. This is
+the continuous-time form of `drillsim.kernels.step` with the same state layout
+(`drillsim.layout`: y[0:n] = x, [n:2n] = v, [2n:3n] = theta, [3n:4n] = omega, then the
+N_EXTRA surface/bit states) and the same forces, with these differences:
+
+* Wall friction is the smooth regularisation of the kinetic force, no asperity states:
+      resultant coupling:   F = mu_k N tanh(|u| / v_s) u / |u|,   u = (v, r_c omega)
+      independent coupling: F_ax = mu_k N tanh(v / v_s), F_tan = mu_k N tanh(r_c omega / v_s)
+  The force on the pipe is -F (torque -F_tan r_c). v_s is the smoothing speed, by
+  default the stick band SP[SP_V_B] (the solver may pass a copy of SP with a larger
+  value: a larger v_s is less stiff but lets the string creep under loads below
+  mu_k N). There is no static friction (mu_s only switches the contact off when it is
+  0, as in `friction.contact_2d`), so this mode is exact only where everything slides
+  at |u| >> v_s; a sticking contact becomes a stiff viscous damper mu_k N / v_s.
+* The prescribed top drive is a known function: theta_td' = omega_td(t) and
+  omega_td' = d omega_td/dt (the derivative of the smooth ramp), so the W_TD state stays
+  consistent with the function (the forces use omega_td(t) itself). The induction top
+  drive (`top_drive`) is the quill DOF J_td w_q' = T_drive - tau_0 with its controller
+  states as ODEs (`quill_rates`); TD_TORQUE is unused (derivative 0) under control none.
+* The rock face advances at the instantaneous ROP. step.py lags it by one step; here
+  the loop WOB = k_c delta + c_c (v_bit - ROP - v_undulation), ROP = K_r WOB Omega_b is
+  solved exactly: WOB = WOB(ROP = 0) / (1 + c_c K_r Omega_b) (the h -> 0 limit of step.py).
+* The local implicit treatment of step.py (asperity, bit contact, torque slope, rotor)
+  is not needed: everything is explicit in dy/dt, the stiff solver does the rest.
+
+Energy accumulators. When y is longer than 4 n + N_EXTRA by N_E, the N_E trailing
+entries are the cumulative work terms of `drillsim.layout` (E_TOP_DRIVE ... E_MOTOR) and
+dy gets their power terms, so the solver integrates them with the state. Their sum
+balances d/dt `step.mechanical_energy` exactly in the continuous system.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from drillsim.kernels.bit_rock import linear_rop, yigit_contact
+from drillsim.kernels.boundaries import agitator_force, smooth_ramp
+from drillsim.kernels.friction import G_AX, G_TAN, MODE_AX, MODE_TAN, N_FRICTION_STATES, SLIP
+from drillsim.kernels.jit import kernel
+from drillsim.kernels.mud_motor import pdm_torque
+from drillsim.kernels.normal_force import soft_string_normal_force
+from drillsim.kernels.top_drive import induction_quill_torque, speed_loop_torque
+from drillsim.kernels.step import (
+    A_AG,
+    A_CONTACT,
+    A_DP,
+    A_HOOKLOAD,
+    A_ROP,
+    A_TM,
+    A_TOB,
+    A_VBLK,
+    A_WOB,
+    N_AUX,
+    block_velocity,
+    hookload_now,
+    record,
+    top_drive_speed,
+)
+from drillsim.layout import (
+    E_AGITATOR,
+    E_BIT,
+    E_BLOCK,
+    E_DAMPING,
+    E_FRICTION,
+    E_GRAVITY,
+    E_MOTOR,
+    E_TOP_DRIVE,
+    FEED_INT,
+    N_E,
+    N_EXTRA,
+    N_ONODE,
+    N_OUT,
+    NP_AG,
+    NP_CA,
+    NP_CH,
+    NP_COS,
+    NP_CT,
+    NP_CV,
+    NP_DAZI,
+    NP_DINC,
+    NP_J,
+    NP_KA,
+    NP_KT,
+    NP_M,
+    NP_MUK,
+    NP_MUS,
+    NP_RC,
+    NP_SIN,
+    NP_W,
+    SP_AG_F0,
+    SP_AG_FA,
+    SP_AG_FREQ,
+    SP_B1,
+    SP_B2,
+    SP_B3,
+    SP_BIT_MODEL,
+    SP_BLOCK_MODE,
+    SP_C_DL,
+    SP_CC,
+    SP_COUPLING,
+    SP_FLOW,
+    SP_GRAV,
+    SP_HL_ZERO,
+    SP_J_TD,
+    SP_K_DL,
+    SP_KC,
+    SP_KR,
+    SP_M_HOOK,
+    SP_MOTOR,
+    SP_MUB_RB,
+    SP_NB,
+    SP_NF_AVG,
+    SP_OMEGA_SET,
+    SP_PDM_DPMAX,
+    SP_PDM_ETA,
+    SP_PDM_JR,
+    SP_PDM_RLEAK,
+    SP_PDM_VR,
+    SP_RAMP,
+    SP_S0,
+    SP_TD_CONTROL,
+    SP_TD_FBASE,
+    SP_TD_KI,
+    SP_TD_KP,
+    SP_TD_MODEL,
+    SP_TD_NG,
+    SP_TD_POLE_PAIRS,
+    SP_TD_SLIP_B,
+    SP_TD_TAU_E,
+    SP_TD_TB,
+    SP_TD_TF,
+    SP_TD_TLIM,
+    SP_TD_Z,
+    SP_V_B,
+    SP_WOB_SET,
+    TD_INT,
+    TD_TLP,
+    TD_TORQUE,
+    TH_ROTOR,
+    TH_TD,
+    V_HOOK,
+    W_ROTOR,
+    W_TD,
+    X_BLOCK,
+    X_HOOK,
+    X_ROCK,
+)
+
+
+@kernel
+def smooth_ramp_rate(t, ramp_time):
+    """d/dt of `boundaries.smooth_ramp`: 6 s (1 - s) / T_ramp, s = t / T_ramp (1/s)."""
+    if ramp_time <= 0.0 or t >= ramp_time or t <= 0.0:
+        return 0.0
+    s = t / ramp_time
+    return 6.0 * s * (1.0 - s) / ramp_time
+
+
+@kernel
+def top_drive_acceleration(t, SP):
+    """d omega_td / dt of the prescribed quill speed (rad/s2)."""
+    return SP[SP_OMEGA_SET] * smooth_ramp_rate(t, SP[SP_RAMP])
+
+
+TRACK_TIME = 1.0e-2  # s: soft_torque low-pass tracking the string torque during the ramp
+
+
+@kernel
+def quill_rates(t, y, b, SP, tau0, dy):
+    """Induction top drive (MODEL.md 6), continuous form of `step.top_drive_update`.
+
+    J_td dw_q/dt = T_drive - tau_0. Fills dy of W_TD, TD_INT, TD_TORQUE, TD_TLP and
+    returns T_drive (N m at the quill).
+      none:        T_drive = T_q(w_q, f_s(t)) from the Kloss curve (TD_TORQUE not used)
+      pi:          T_cmd = K_p e + K_i int(e), int(e)' = e unless saturated (anti-windup),
+                   tau_e T_drive' = T_cmd - T_drive
+      soft_torque: as pi with W_ref = W_set - (tau_0 - tau_lp)/Z_c after the ramp,
+                   T_f tau_lp' = tau_0 - tau_lp. During the ramp step.py holds
+                   tau_lp = tau_0; here tau_lp follows tau_0 with the lag TRACK_TIME.
+    """
+    w = y[b + W_TD]
+    n_g = SP[SP_TD_NG]
+    t_lim = SP[SP_TD_TLIM]
+    ramp = smooth_ramp(t, SP[SP_RAMP])
+    control = SP[SP_TD_CONTROL]
+    dy[b + TD_INT] = 0.0
+    dy[b + TD_TORQUE] = 0.0
+    dy[b + TD_TLP] = 0.0
+    if control == 0.0:
+        # V/f: the supply frequency puts the synchronous speed at the set quill speed
+        f_s = SP[SP_TD_POLE_PAIRS] * n_g * SP[SP_OMEGA_SET] * ramp / (2.0 * math.pi)
+        t_q, slope = induction_quill_torque(w, f_s, SP[SP_TD_POLE_PAIRS], SP[SP_TD_TB],
+                                            SP[SP_TD_SLIP_B], SP[SP_TD_FBASE], n_g, t_lim)
+        dy[b + W_TD] = (t_q - tau0) / SP[SP_J_TD]
+        return t_q
+    ref = SP[SP_OMEGA_SET] * ramp
+    if control == 2.0:
+        tlp = y[b + TD_TLP]
+        if t < SP[SP_RAMP]:
+            dy[b + TD_TLP] = (tau0 - tlp) / TRACK_TIME
+        else:
+            ref -= (tau0 - tlp) / SP[SP_TD_Z]
+            dy[b + TD_TLP] = (tau0 - tlp) / SP[SP_TD_TF]
+    error = ref - w
+    # torque ceiling: breakdown torque at the quill (field weakening above the base
+    # frequency) or the torque limit, as in step.top_drive_update
+    t_max = t_lim
+    f_s = SP[SP_TD_POLE_PAIRS] * n_g * abs(ref) / (2.0 * math.pi)
+    t_break = n_g * SP[SP_TD_TB]
+    if f_s > SP[SP_TD_FBASE]:
+        t_break *= (SP[SP_TD_FBASE] / f_s) ** 2
+    if t_max <= 0.0 or t_max > t_break:
+        t_max = t_break
+    t_cmd, saturated = speed_loop_torque(error, y[b + TD_INT], SP[SP_TD_KP], SP[SP_TD_KI],
+                                         t_max)
+    if saturated == 0.0:
+        dy[b + TD_INT] = error
+    t_drive = y[b + TD_TORQUE]
+    dy[b + TD_TORQUE] = (t_cmd - t_drive) / SP[SP_TD_TAU_E]
+    dy[b + W_TD] = (t_drive - tau0) / SP[SP_J_TD]
+    return t_drive
+
+
+@kernel
+def smooth_friction_direction(u_ax, u_tan, v_s, independent):
+    """(g_ax, g_tan) with F = mu_k N g: the smooth friction as a fraction of mu_k N.
+
+    resultant: g = tanh(|u| / v_s) u / |u| (|g| <= 1, along the sliding velocity);
+    independent: g = (tanh(u_ax / v_s), tanh(u_tan / v_s)). Smooth at u = 0, where
+    tanh(s/v_s)/s -> (1 - (s/v_s)^2 / 3) / v_s.
+    """
+    if independent:
+        return math.tanh(u_ax / v_s), math.tanh(u_tan / v_s)
+    s = math.sqrt(u_ax * u_ax + u_tan * u_tan)
+    x = s / v_s
+    if x < 1.0e-4:
+        phi = (1.0 - x * x / 3.0) / v_s
+    else:
+        phi = math.tanh(x) / s
+    return phi * u_ax, phi * u_tan
+
+
+@kernel
+def evaluate(t, y, NP, SP, dy, f, tau, aux, g):
+    """dy/dt at (t, y) in place, plus what the outputs need.
+
+    f, tau (n+1): spring tension / torque of each segment (index n: the bit boundary,
+    f[n] = -WOB, tau[n] = TOB without a motor); aux (N_AUX): instantaneous WOB, TOB, ROP,
+    hookload, agitator force, motor dp and torque, contact, block speed (the indices of
+    `step`); g (n, 2): friction fractions (g_ax, g_tan), F = mu_k N g (0 off contact).
+    """
+    n = NP.shape[1]
+    b = 4 * n
+    grav = SP[SP_GRAV]
+    motor = SP[SP_MOTOR] != 0.0
+    with_energy = dy.shape[0] >= b + N_EXTRA + N_E
+    e0 = b + N_EXTRA
+
+    # ---- surface boundaries
+    x_hook = y[b + X_HOOK]
+    v_hook = y[b + V_HOOK]
+    x_blk = y[b + X_BLOCK]
+    hookload = hookload_now(y, n, SP)
+    v_blk = block_velocity(t, y, n, SP, hookload)
+    prescribed = SP[SP_TD_MODEL] == 0.0
+    w_td = top_drive_speed(t, SP) if prescribed else y[b + W_TD]
+
+    # ---- spring forces f_i = k_a,i (x_i - x_{i-1}) + c_m,i (v_i - v_{i-1}),
+    #      torques tau_i = k_t,i (theta_{i-1} - theta_i) + c_tm,i (omega_{i-1} - omega_i)
+    x_up = x_hook
+    v_up = v_hook
+    th_up = y[b + TH_TD]
+    w_up = w_td
+    p_damp = 0.0
+    for i in range(n):
+        xi = y[i]
+        vi = y[n + i]
+        thi = y[2 * n + i]
+        wi = y[3 * n + i]
+        dv = vi - v_up
+        dw = w_up - wi
+        f[i] = NP[NP_KA, i] * (xi - x_up) + NP[NP_CA, i] * dv
+        tau[i] = NP[NP_KT, i] * (th_up - thi) + NP[NP_CT, i] * dw
+        p_damp += NP[NP_CA, i] * dv * dv + NP[NP_CT, i] * dw * dw
+        x_up = xi
+        v_up = vi
+        th_up = thi
+        w_up = wi
+
+    # ---- top drive: the prescribed quill is a known function of t; the induction
+    #      quill has its own inertia, J_td w_q' = T_drive - tau_0
+    if prescribed:
+        t_drive = tau[0]
+        dy[b + W_TD] = top_drive_acceleration(t, SP)
+        dy[b + TD_INT] = 0.0
+        dy[b + TD_TORQUE] = 0.0
+        dy[b + TD_TLP] = 0.0
+    else:
+        t_drive = quill_rates(t, y, b, SP, tau[0], dy)
+
+    # ---- bit-rock interaction at the bottom node (rotor with a mud motor)
+    ib = n - 1
+    x_bit = y[ib]
+    v_bit = y[n + ib]
+    if motor:
+        th_bit = y[b + TH_ROTOR]
+        w_bit = y[b + W_ROTOR]
+    else:
+        th_bit = y[2 * n + ib]
+        w_bit = y[3 * n + ib]
+    wob = 0.0
+    tob = 0.0
+    contact = 0.0
+    rop = 0.0
+    bit_model = SP[SP_BIT_MODEL]
+    if bit_model != 0.0:
+        cutting = 1.0 if bit_model == 1.0 else 0.0
+        # contact force with the rock face at rest (ROP = 0) ...
+        wob, tob, slope, contact = yigit_contact(
+            x_bit, v_bit, th_bit, w_bit, y[b + X_ROCK], 0.0, SP[SP_KC], SP[SP_CC], SP[SP_S0],
+            SP[SP_NB], SP[SP_MUB_RB], SP[SP_B1], SP[SP_B2], SP[SP_B3], cutting)
+        if bit_model == 1.0 and wob > 0.0 and w_bit > 0.0:
+            # ... then with the face advancing at ROP = K_r WOB Omega_b (linear in WOB):
+            # WOB = WOB_0 - c_c ROP  ->  WOB = WOB_0 / (1 + c_c K_r Omega_b); TOB ~ WOB
+            scale = 1.0 / (1.0 + SP[SP_CC] * SP[SP_KR] * w_bit)
+            wob *= scale
+            tob *= scale
+            rop = linear_rop(wob, w_bit, SP[SP_KR])
+    f[n] = -wob
+    tau[n] = 0.0 if motor else tob
+
+    # ---- mud motor: J_r dw_r/dt = T_m - TOB; the housing (node n-1) gets -T_m
+    t_motor = 0.0
+    dp = 0.0
+    if motor:
+        w_house = y[3 * n + ib]
+        dp, t_motor, dtm = pdm_torque(SP[SP_FLOW], w_bit - w_house, SP[SP_PDM_VR],
+                                      SP[SP_PDM_ETA], SP[SP_PDM_RLEAK], SP[SP_PDM_DPMAX])
+        dy[b + TH_ROTOR] = w_bit
+        dy[b + W_ROTOR] = (t_motor - tob) / SP[SP_PDM_JR]
+    else:
+        dy[b + TH_ROTOR] = 0.0
+        dy[b + W_ROTOR] = 0.0
+
+    # ---- nodes: m a = f_{i,i+1} - f_{i-1,i} + W cos(a) - c_h v + F_ag - F_ax
+    #             J w' = tau_{i-1,i} - tau_{i,i+1} - c_v w - F_tan r_c (- T_m at the housing)
+    independent = SP[SP_COUPLING] != 0.0
+    nf_avg = SP[SP_NF_AVG]
+    v_s = SP[SP_V_B]
+    f_ag = agitator_force(t, SP[SP_AG_F0], SP[SP_AG_FA], SP[SP_AG_FREQ], SP[SP_RAMP])
+    p_fric = 0.0
+    p_grav = 0.0
+    p_ag = 0.0
+    for i in range(n):
+        vi = y[n + i]
+        wi = y[3 * n + i]
+        if nf_avg != 0.0:
+            T = 0.5 * (f[i] + f[i + 1])
+        else:
+            T = f[i]
+        W = NP[NP_W, i]
+        N = soft_string_normal_force(T, W, NP[NP_SIN, i], NP[NP_DINC, i], NP[NP_DAZI, i])
+        rc = NP[NP_RC, i]
+        fa = 0.0
+        ft = 0.0
+        g[i, 0] = 0.0
+        g[i, 1] = 0.0
+        if N > 0.0 and NP[NP_MUS, i] > 0.0:
+            ga, gt = smooth_friction_direction(vi, rc * wi, v_s, independent)
+            g[i, 0] = ga
+            g[i, 1] = gt
+            fa = NP[NP_MUK, i] * N * ga
+            ft = NP[NP_MUK, i] * N * gt
+        p_ax = (f[i + 1] - f[i] + W * NP[NP_COS, i] - NP[NP_CH, i] * vi
+                + NP[NP_AG, i] * f_ag - fa)
+        p_t = tau[i] - tau[i + 1] - NP[NP_CV, i] * wi - ft * rc
+        if motor and i == ib:
+            p_t -= t_motor
+        dy[i] = vi
+        dy[n + i] = p_ax / NP[NP_M, i]
+        dy[2 * n + i] = wi
+        dy[3 * n + i] = p_t / NP[NP_J, i]
+        p_fric += fa * vi + ft * rc * wi
+        p_grav += W * NP[NP_COS, i] * vi
+        p_damp += NP[NP_CH, i] * vi * vi + NP[NP_CV, i] * wi * wi
+        p_ag += NP[NP_AG, i] * f_ag * vi
+
+    # ---- hook: m_0 a_0 = -k_dl (x_0 - x_blk) - c_dl (v_0 - v_blk) + m_0 g + f_0
+    m0 = SP[SP_M_HOOK]
+    f_line = SP[SP_K_DL] * (x_hook - x_blk) + SP[SP_C_DL] * (v_hook - v_blk)
+    dy[b + X_HOOK] = v_hook
+    dy[b + V_HOOK] = (-f_line + m0 * grav + f[0]) / m0
+    dy[b + TH_TD] = w_td
+    dy[b + X_BLOCK] = v_blk
+    if SP[SP_BLOCK_MODE] == 2.0:
+        dy[b + FEED_INT] = SP[SP_WOB_SET] - (SP[SP_HL_ZERO] - hookload)
+    else:
+        dy[b + FEED_INT] = 0.0
+    dy[b + X_ROCK] = rop
+
+    if with_energy:
+        dvl = v_hook - v_blk
+        p_damp += SP[SP_C_DL] * dvl * dvl
+        p_grav += m0 * grav * v_hook
+        # the prescribed quill does tau_0 w_td on the string; the induction motor does
+        # T_drive w_q on the quill inertia (its kinetic energy is in mechanical_energy)
+        dy[e0 + E_TOP_DRIVE] = t_drive * w_td
+        dy[e0 + E_BLOCK] = -f_line * v_blk
+        dy[e0 + E_AGITATOR] = p_ag
+        dy[e0 + E_GRAVITY] = p_grav
+        dy[e0 + E_FRICTION] = p_fric
+        dy[e0 + E_DAMPING] = p_damp
+        dy[e0 + E_BIT] = wob * v_bit + tob * w_bit
+        dy[e0 + E_MOTOR] = t_motor * (w_bit - y[3 * n + ib]) if motor else 0.0
+        for k in range(e0 + N_E, dy.shape[0]):
+            dy[k] = 0.0
+
+    aux[A_WOB] = wob
+    aux[A_TOB] = tob
+    aux[A_ROP] = rop
+    aux[A_HOOKLOAD] = hookload
+    aux[A_AG] = f_ag
+    aux[A_DP] = dp
+    aux[A_TM] = t_motor
+    aux[A_CONTACT] = contact
+    aux[A_VBLK] = v_blk
+
+
+@kernel
+def rhs(t, y, NP, SP, dy):
+    """dy/dt in place (state layout of `drillsim.layout`, optionally + N_E energies)."""
+    n = NP.shape[1]
+    f = np.empty(n + 1)
+    tau = np.empty(n + 1)
+    aux = np.empty(N_AUX)
+    g = np.empty((n, 2))
+    evaluate(t, y, NP, SP, dy, f, tau, aux, g)
+
+
+@kernel
+def rhs_permuted(t, z, perm, NP, SP, y, dy, dz):
+    """dz/dt for the permuted state z[k] = y[perm[k]] (y, dy: scratch of len(z))."""
+    m = z.shape[0]
+    for k in range(m):
+        y[perm[k]] = z[k]
+    rhs(t, y, NP, SP, dy)
+    for k in range(m):
+        dz[k] = dy[perm[k]]
+
+
+@kernel
+def banded_jacobian(t, z, dz0, perm, NP, SP, lband, uband, n_band, jac):
+    """Finite-difference Jacobian of `rhs_permuted` in LAPACK packed band storage.
+
+    jac[uband + i - j, j] = d dz_i / d z_j for i - lband <= j <= i + uband (the format of
+    scipy's LSODA with lband/uband). Columns are perturbed in groups spaced by
+    lband + uband + 1 (Curtis-Powell-Reid), so lband + uband + 1 evaluations suffice.
+    Only the first n_band states are perturbed (the energy accumulators are never inputs
+    of dz, their columns are zero). dz0 = dz(t, z).
+    """
+    m = z.shape[0]
+    width = lband + uband + 1
+    zp = z.copy()
+    dz1 = np.empty(m)
+    y = np.empty(m)
+    dy = np.empty(m)
+    step = np.empty(m)
+    for r in range(width):
+        for j in range(m):
+            jac[r, j] = 0.0
+    for group in range(width):
+        if group >= n_band:
+            break
+        for j in range(group, n_band, width):
+            # h_j = sqrt(eps) max(|z_j|, 1e-3), exactly representable increment
+            h = 1.4901161193847656e-08 * max(abs(z[j]), 1.0e-3)
+            zp[j] = z[j] + h
+            step[j] = zp[j] - z[j]
+        rhs_permuted(t, zp, perm, NP, SP, y, dy, dz1)
+        for j in range(group, n_band, width):
+            lo = j - uband
+            if lo < 0:
+                lo = 0
+            hi = j + lband + 1
+            if hi > m:
+                hi = m
+            for i in range(lo, hi):
+                jac[uband + i - j, j] = (dz1[i] - dz0[i]) / step[j]
+            zp[j] = z[j]
+
+
+@kernel
+def outputs(t, y, NP, SP, out_col, onode_col):
+    """One output sample at (t, y): out_col (N_OUT,), onode_col (N_ONODE, n).
+
+    The channels are those of `step.record`, which is reused: the smooth friction is
+    passed to it as a sliding contact (mode SLIP, direction g with F = mu_k N g), so
+    ON_FRICTION / ON_FRICTION_TORQUE are the smooth forces and ON_STUCK is 0; the
+    quill speed is omega_td(t).
+    """
+    n = NP.shape[1]
+    m = y.shape[0]
+    yy = y.copy()
+    if SP[SP_TD_MODEL] == 0.0:
+        yy[4 * n + W_TD] = top_drive_speed(t, SP)
+    dy = np.empty(m)
+    f = np.empty(n + 1)
+    tau = np.empty(n + 1)
+    aux = np.empty(N_AUX)
+    g = np.empty((n, 2))
+    evaluate(t, yy, NP, SP, dy, f, tau, aux, g)
+    fs = np.zeros((n, N_FRICTION_STATES))
+    for i in range(n):
+        fs[i, MODE_AX] = SLIP
+        fs[i, MODE_TAN] = SLIP
+        fs[i, G_AX] = g[i, 0]
+        fs[i, G_TAN] = g[i, 1]
+    out = np.empty((N_OUT, 1))
+    onode = np.empty((N_ONODE, 1, n))
+    record(yy, fs, NP, SP, f, tau, aux, out, onode, 0)
+    for k in range(N_OUT):
+        out_col[k] = out[k, 0]
+    for k in range(N_ONODE):
+        for i in range(n):
+            onode_col[k, i] = onode[k, 0, i]
