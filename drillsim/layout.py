@@ -108,7 +108,10 @@ SP_TD_KI = 51  # speed-loop integral gain, N m/rad
 SP_TD_TAU_E = 52  # drive torque lag, s
 SP_TD_Z = 53  # characteristic torsional impedance of the top pipe, N m s/rad
 SP_TD_TF = 54  # soft_torque low-pass time constant, s
-N_SP = 55
+SP_AG_TABLE_N = 55  # points of a replayed agitator force table (0: the sine is used)
+N_SP = 56
+# a force table of m points follows the scalars: SP[N_SP : N_SP+m] times (s),
+# SP[N_SP+m : N_SP+2m] forces (N), one period, repeated
 
 # energy accumulators E[k] (J), integrated in the kernel
 E_TOP_DRIVE = 0  # work of the top drive on the string

@@ -210,8 +210,46 @@ def _check_operating_point(plan: WellPlan, bundle: SegmentBundle, SP: np.ndarray
         raise ConfigError(problems)
 
 
-def build_model(plan: WellPlan, trajectory: Trajectory, bundle: SegmentBundle | None = None) -> Model:
-    """Bind the plan's sub-models to SI arrays and compute the static initial state."""
+def read_force_table(path) -> tuple[np.ndarray, np.ndarray]:
+    """An agitator force-time table: CSV with `time_s` and `force_kN` (or `force_N`).
+
+    One period (or several), times increasing; returned in s and N.
+    """
+    import csv
+
+    from drillsim.errors import ConfigError, Problem
+
+    where = "string.agitator.force_table"
+    try:
+        with open(path, newline="", encoding="utf-8") as fh:
+            rows = list(csv.DictReader(fh))
+    except OSError as exc:
+        raise ConfigError([Problem(where, f"cannot read {path}: {exc}")]) from None
+    if not rows:
+        raise ConfigError([Problem(where, f"{path} has no rows")])
+    header = list(rows[0].keys())
+    scale = {"force_kN": 1e3, "force_N": 1.0}
+    force_col = next((c for c in scale if c in header), None)
+    if "time_s" not in header or force_col is None:
+        raise ConfigError([Problem(where, f"{path} needs columns time_s and force_kN (or force_N); "
+                                          f"found {', '.join(header)}")])
+    try:
+        t = np.array([float(r["time_s"]) for r in rows])
+        f = np.array([float(r[force_col]) for r in rows]) * scale[force_col]
+    except (TypeError, ValueError) as exc:
+        raise ConfigError([Problem(where, f"{path}: non-numeric value ({exc})")]) from None
+    if t.size < 2 or np.any(np.diff(t) <= 0) or not np.all(np.isfinite(f)):
+        raise ConfigError([Problem(where, f"{path}: need at least 2 rows with strictly "
+                                          f"increasing time_s and finite forces")])
+    return t, f
+
+
+def build_model(plan: WellPlan, trajectory: Trajectory, bundle: SegmentBundle | None = None,
+                base_dir=None) -> Model:
+    """Bind the plan's sub-models to SI arrays and compute the static initial state.
+
+    base_dir: the plan's folder, for relative file names (an agitator force table).
+    """
     bundle = bundle if bundle is not None else build_bundle(plan, trajectory)
     n = bundle.n
     op = plan.operation
@@ -290,6 +328,19 @@ def build_model(plan: WellPlan, trajectory: Trajectory, bundle: SegmentBundle | 
             SP[L.SP_AG_F0] = component.mean_force
             SP[L.SP_AG_FA] = amplitude
             SP[L.SP_AG_FREQ] = freq
+            if component.force_table:
+                from pathlib import Path
+
+                table_path = Path(component.force_table)
+                if not table_path.is_absolute() and base_dir is not None:
+                    table_path = Path(base_dir) / table_path
+                times, forces = read_force_table(table_path)
+                # one period of the table: the mean is F_0, the ramp scales the rest
+                period = times[-1] - times[0]
+                mean = float(np.trapezoid(forces, times) / period) if period > 0 else float(forces[0])
+                SP[L.SP_AG_F0] = mean
+                SP[L.SP_AG_TABLE_N] = times.size
+                SP = np.concatenate([SP, times, forces])
         if component.type == "mud_motor":
             motor = True
             SP[L.SP_MOTOR] = 1.0

@@ -196,6 +196,12 @@ def build_bundle(plan: WellPlan, trajectory: Trajectory, depth: float | None = N
     # k_a = E A / L ;  k_t = G I_p / L
     k_axial = E * area / stiff_len
     k_torsion = G * polar / stiff_len
+    # a shock tool's spring replaces the steel compliance of its segments (in series:
+    # each of its n segments gets n k_st)
+    for index, component in enumerate(plan.string):
+        if component.type == "shock_tool" and getattr(component, "stiffness", None):
+            rows_of = comp_index == index
+            k_axial[rows_of] = component.stiffness * rows_of.sum()
     # W_air = m' g L ;  W_b = W_air (1 - rho_f / rho_s)  (same mud inside and outside)
     weight_air = mass_steel * G_ACCEL
     weight_buoyed = weight_air * (1.0 - rho_f / rho_s)

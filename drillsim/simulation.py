@@ -84,7 +84,7 @@ def prepare(loaded) -> Model:
     plan = loaded.plan
     trajectory = trajectory_from_config(plan.trajectory, loaded.base_dir)
     bundle = build_bundle(plan, trajectory)
-    return build_model(plan, trajectory, bundle)
+    return build_model(plan, trajectory, bundle, base_dir=loaded.base_dir)
 
 
 def make_solver(model: Model):

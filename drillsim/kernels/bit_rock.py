@@ -153,6 +153,6 @@ def detournay_contact(x_bit, v_bit, theta_bit, omega_bit, x_rock, rop_prev, kc, 
     wob = kc * delta + cc * (v_bit - rop_prev)
     if wob <= 0.0:
         return 0.0, 0.0, 0.0, 0.0, 0.0
-    tob, slope, rop, d, wf = detournay_law(wob, omega_bit, a, eps, zeta, sigma, ell, mu,
-                                           gamma, omega_s)
+    tob, slope, rop, _d, _wf = detournay_law(wob, omega_bit, a, eps, zeta, sigma, ell, mu,
+                                             gamma, omega_s)
     return wob, tob, slope, 1.0, rop

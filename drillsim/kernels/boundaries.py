@@ -8,6 +8,7 @@ from __future__ import annotations
 import math
 
 from drillsim.kernels.jit import kernel
+from drillsim.layout import N_SP, SP_AG_F0, SP_AG_FA, SP_AG_FREQ, SP_AG_TABLE_N, SP_RAMP
 
 
 @kernel
@@ -25,6 +26,40 @@ def smooth_ramp(t, ramp_time):
 def agitator_force(t, f0, fa, freq, ramp_time):
     """F_ag = F_0 + F_a sin(2 pi f t), amplitude ramped in with the start-up ramp (N)."""
     return f0 + smooth_ramp(t, ramp_time) * fa * math.sin(2.0 * math.pi * freq * t)
+
+
+@kernel
+def table_force(t, SP):
+    """Periodic linear interpolation of the force table stored after the scalars (N)."""
+    m = int(SP[SP_AG_TABLE_N])
+    t0 = SP[N_SP]
+    period = SP[N_SP + m - 1] - t0
+    tau = t0 + (t - t0) % period if period > 0.0 else t0
+    lo = 0
+    hi = m - 1
+    while hi - lo > 1:  # bisection on the sorted times
+        mid = (lo + hi) // 2
+        if SP[N_SP + mid] <= tau:
+            lo = mid
+        else:
+            hi = mid
+    ta = SP[N_SP + lo]
+    tb = SP[N_SP + hi]
+    fa = SP[N_SP + m + lo]
+    fb = SP[N_SP + m + hi]
+    if tb <= ta:
+        return fa
+    return fa + (fb - fa) * (tau - ta) / (tb - ta)
+
+
+@kernel
+def agitator_force_at(t, SP):
+    """The agitator force of the plan at time t (N): the sine F_0 + F_a sin(2 pi f t), or
+    a replayed table; its oscillating part ramped in with the start-up ramp."""
+    if SP[SP_AG_TABLE_N] >= 2.0:
+        # F = F_mean + ramp (F_table(t) - F_mean), F_mean stored in SP_AG_F0
+        return SP[SP_AG_F0] + smooth_ramp(t, SP[SP_RAMP]) * (table_force(t, SP) - SP[SP_AG_F0])
+    return agitator_force(t, SP[SP_AG_F0], SP[SP_AG_FA], SP[SP_AG_FREQ], SP[SP_RAMP])
 
 
 @kernel

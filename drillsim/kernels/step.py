@@ -24,7 +24,7 @@ import numpy as np
 from drillsim.kernels.jit import kernel
 
 from drillsim.kernels.bit_rock import linear_rop, yigit_contact
-from drillsim.kernels.boundaries import agitator_force, autodriller_feed, smooth_ramp
+from drillsim.kernels.boundaries import agitator_force_at, autodriller_feed, smooth_ramp
 from drillsim.kernels.friction import (
     MODE_AX,
     MODE_TAN,
@@ -84,9 +84,6 @@ from drillsim.layout import (
     ON_NORMAL,
     ON_STUCK,
     ON_TORQUE,
-    SP_AG_F0,
-    SP_AG_FA,
-    SP_AG_FREQ,
     SP_B1,
     SP_B2,
     SP_B3,
@@ -352,7 +349,7 @@ def step(y, fs, NP, SP, E, t, h, f, tau, v_old, w_old, aux):
     v_b = SP[SP_V_B]
     delta0 = SP[SP_DELTA0]
     zeta = SP[SP_ZETA_A]
-    f_ag = agitator_force(t, SP[SP_AG_F0], SP[SP_AG_FA], SP[SP_AG_FREQ], SP[SP_RAMP])
+    f_ag = agitator_force_at(t, SP)
     e_fric = 0.0
     e_grav = 0.0
     e_damp = 0.0

@@ -55,7 +55,7 @@ import math
 import warnings
 
 import numpy as np
-from scipy.integrate import LSODA
+from scipy.integrate import ode
 
 from drillsim import layout as L
 from drillsim.kernels.rhs import banded_jacobian, outputs, rhs_permuted
@@ -65,7 +65,7 @@ from drillsim.solvers.fixed import Chunk
 TOP_ORDER = (L.TD_TLP, L.X_BLOCK, L.FEED_INT, L.TD_INT, L.TD_TORQUE, L.X_HOOK, L.V_HOOK,
              L.TH_TD, L.W_TD)
 BOTTOM_ORDER = (L.X_ROCK, L.W_ROTOR, L.TH_ROTOR)
-T_BOUND = 1.0e10  # s; LSODA needs a bound, the run length is not known to the solver
+MAX_STEPS_PER_SAMPLE = 1_000_000  # internal LSODA steps allowed between two samples
 
 
 def permutation(n: int) -> np.ndarray:
@@ -263,17 +263,30 @@ class LsodaSolver:
         z0 = y0[self.perm].copy()
         atol_z = np.full(self.m, float(atol))
         atol_z[self.n_mech:] = energy_atol  # energies are last in z
-        self.nfev = 0
+        self.nfev = 0  # evaluations made by the numba Jacobian (LSODA counts its own)
         self.njev = 0
-        kwargs = dict(rtol=rtol, atol=atol_z, max_step=max_step)
-        if band is not None:
-            kwargs.update(lband=band[0], uband=band[1], jac=self._jac)
-        self._stepper = LSODA(self._fun, 0.0, z0, T_BOUND, **kwargs)
-        self._dense = None
+        self.max_step = max_step
+        self._z0 = z0
+        self._stepper = self._make_stepper(z0, 0.0, atol_z)
         self._failed = False
         self.message = ""
         self.samples_done = 0
-        self.n_steps = 0
+
+    def _make_stepper(self, z0, t0, atol_z):
+        """ODEPACK LSODA through `scipy.integrate.ode`: one call per output sample
+        (itask 1: LSODA steps past the sample time and interpolates its Nordsieck
+        history there), so the Python cost is per sample, not per internal step. The
+        `scipy.integrate.LSODA` class would pay the call overhead on every step."""
+        jac = self._jac if self.band is not None else None
+        solver = ode(self._fun, jac)
+        opts = dict(rtol=self.rtol, atol=atol_z, nsteps=MAX_STEPS_PER_SAMPLE)
+        if math.isfinite(self.max_step):
+            opts["max_step"] = self.max_step
+        if self.band is not None:
+            opts.update(lband=self.band[0], uband=self.band[1])
+        solver.set_integrator("lsoda", **opts)
+        solver.set_initial_value(z0, t0)
+        return solver
 
     # ---- callbacks for LSODA (permuted state)
     def _fun(self, t, z):
@@ -314,7 +327,7 @@ class LsodaSolver:
         out = np.zeros((L.N_OUT, 1))
         onode = np.zeros((L.N_ONODE, 1, self.n))
         energy = np.zeros((1, L.N_E + 1))
-        self._sample(0.0, self.natural(self._stepper.y), out, onode, energy, 0)
+        self._sample(0.0, self.natural(self._z0), out, onode, energy, 0)
         return Chunk(np.zeros(1), out, onode, energy, 0, 0)
 
     def _fail_node(self, z: np.ndarray) -> int:
@@ -325,7 +338,7 @@ class LsodaSolver:
         return i % self.n if i < 4 * self.n else -1
 
     def run_chunk(self, n_samples: int) -> Chunk:
-        """Advance to the next n_samples sample times (dense output between steps).
+        """Advance to the next n_samples sample times.
 
         status 1 with the samples before the failure when LSODA fails or the state
         becomes non-finite (the reason in `self.message`).
@@ -343,43 +356,34 @@ class LsodaSolver:
         if self._failed:
             return Chunk(times[:0], out[:, :0], onode[:, :0], energy[:0], 1, -1)
         for s, ts in enumerate(times):
-            stepped = False
-            while st.t < ts:
-                stepped = True
-                with warnings.catch_warnings():
-                    warnings.simplefilter("ignore")
-                    try:
-                        message = st.step()
-                    except Exception as exc:  # noqa: BLE001 - any failure ends the run
-                        message = f"{type(exc).__name__}: {exc}"
-                        st.status = "failed"
-                self.n_steps += 1
-                if st.status == "failed" or not np.all(np.isfinite(st.y)):
-                    self._failed = True
-                    node = self._fail_node(st.y)
-                    self.message = (message or "non-finite state") + f" at t = {st.t:.6g} s"
-                    status = 1
-                    break
-            if status:
-                break
-            if stepped:
-                # interpolant of the last step [t_old, t], which holds ts (and maybe more)
-                self._dense = st.dense_output()
-            z = st.y if ts == st.t else self._dense(ts)
-            y = self.natural(z)
-            if not np.all(np.isfinite(y)):
+            with warnings.catch_warnings(record=True) as caught:
+                warnings.simplefilter("always")
+                try:
+                    z = st.integrate(ts)
+                    ok = st.successful()
+                    reason = "; ".join(str(w.message) for w in caught)
+                except Exception as exc:  # noqa: BLE001 - any failure ends the run
+                    z = np.full(self.m, np.nan)
+                    ok = False
+                    reason = f"{type(exc).__name__}: {exc}"
+            if not ok or not np.all(np.isfinite(z)):
                 self._failed = True
                 status = 1
                 node = self._fail_node(z)
-                self.message = f"non-finite state at t = {ts:.6g} s"
+                self.message = ((reason or "non-finite state")
+                                + f" (integrating to t = {ts:.6g} s, reached t = {st.t:.6g} s)")
                 break
-            self._sample(ts, y, out, onode, energy, s)
+            self._sample(ts, self.natural(z), out, onode, energy, s)
             written += 1
         self.samples_done += written
         return Chunk(times[:written], out[:, :written], onode[:, :written], energy[:written],
                      status, node)
 
     def stats(self) -> dict:
-        return {"steps": self.n_steps, "nfev": self.nfev, "njev": self.njev,
+        """LSODA counters: internal steps, rhs evaluations (its own + those of the numba
+        Jacobian), Jacobians; the band used and the structural band."""
+        iwork = self._stepper._integrator.iwork
+        return {"steps": int(iwork[10]), "nfev": int(iwork[11]) + self.nfev,
+                "njev": int(iwork[12]), "method_last": "bdf" if iwork[18] == 2 else "adams",
                 "band": self.band, "structural_band": self.structural_band,
                 "smoothing_speed": self.smoothing_speed}

@@ -8,7 +8,7 @@ every test goes through the same loader, bundle and model assembly as a user's r
   27.4 kg/m with 6-1/4 in tool joints, HWDP above the KOP; 8-3/4 in hole) with the
   agitator and the mud motor taken out (a plain collar instead of MWD + motor), so the
   bit is driven by the string and nothing but the drawworks and the top drive puts
-  work in.
+  work in. Its damping values are written out (the defaults at the time of writing).
 * `LATERAL`: a uniform 4-1/2 in pipe lying in a straight horizontal hole from the
   surface (MODEL.md V9 "uniform lateral"): N = W_b on every segment, no capstan.
 * `VERTICAL`: a uniform 4-1/2 in pipe in a straight vertical hole, friction, mud and
@@ -52,6 +52,11 @@ operation:
 simulation:
   duration: 20
   segment_length: 30
+  # the damping defaults when these tests were written, pinned so that the measured
+  # numbers quoted in test_dynamics.py stay valid if the defaults move
+  material_damping_ratio: 0.03
+  axial_damping_per_length: 2.0
+  torsional_damping_per_length: 0.05
 """
 
 LATERAL = """
