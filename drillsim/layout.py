@@ -68,7 +68,7 @@ SP_DELTA0 = 11  # asperity deflection at the static limit, m
 SP_ZETA_A = 12  # asperity damping ratio
 SP_COUPLING = 13  # 0 resultant, 1 independent
 SP_NF_AVG = 14  # 1: tension = average of the springs around the node, 0: spring above
-SP_BIT_MODEL = 15  # 0 off bottom (free), 1 yigit, 2 spring only (no cutting torque)
+SP_BIT_MODEL = 15  # 0 off bottom (free), 1 yigit, 2 spring only (no cutting torque), 3 detournay
 SP_KC = 16  # formation contact stiffness, N/m
 SP_CC = 17  # formation contact damping, N s/m
 SP_MUB_RB = 18  # mu_b0 R_b, m
@@ -109,7 +109,16 @@ SP_TD_TAU_E = 52  # drive torque lag, s
 SP_TD_Z = 53  # characteristic torsional impedance of the top pipe, N m s/rad
 SP_TD_TF = 54  # soft_torque low-pass time constant, s
 SP_AG_TABLE_N = 55  # points of a replayed agitator force table (0: the sine is used)
-N_SP = 56
+SP_TD_CUT = 56  # soft_torque: largest speed reduction as a fraction of the set speed
+SP_DT_A = 57  # detournay: bit radius, m
+SP_DT_EPS = 58  # intrinsic specific energy, Pa
+SP_DT_ZETA = 59  # cutting-force ratio
+SP_DT_SIGMA = 60  # contact stress, Pa
+SP_DT_ELL = 61  # total wear-flat length, m
+SP_DT_MU = 62  # contact friction coefficient
+SP_DT_GAMMA = 63  # bit geometry factor
+SP_DT_OMEGA_S = 64  # sign regularisation speed, rad/s
+N_SP = 65
 # a force table of m points follows the scalars: SP[N_SP : N_SP+m] times (s),
 # SP[N_SP+m : N_SP+2m] forces (N), one period, repeated
 

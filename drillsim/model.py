@@ -21,7 +21,7 @@ from drillsim.trajectory import Trajectory
 
 BHA_EXCLUDED = ("drill_pipe", "hwdp")
 
-BIT_MODELS = {"off_bottom": 0.0, "yigit": 1.0, "spring": 2.0}
+BIT_MODELS = {"off_bottom": 0.0, "yigit": 1.0, "spring": 2.0, "detournay": 3.0}
 BLOCK_HOLD, BLOCK_VELOCITY, BLOCK_AUTODRILLER = 0.0, 1.0, 2.0
 
 REFERENCES = {
@@ -150,6 +150,7 @@ def _top_drive_parameters(plan: WellPlan, bundle: SegmentBundle, SP: np.ndarray,
     SP[L.SP_TD_TAU_E] = td.torque_lag
     SP[L.SP_TD_Z] = td.soft_torque_impedance or characteristic_impedance(bundle)
     SP[L.SP_TD_TF] = td.soft_torque_filter
+    SP[L.SP_TD_CUT] = td.soft_torque_max_cut
 
 
 def available_quill_torque(SP: np.ndarray, quill_speed: float) -> float:
@@ -288,8 +289,6 @@ def build_model(plan: WellPlan, trajectory: Trajectory, bundle: SegmentBundle | 
         SP[L.SP_BLOCK_MODE] = BLOCK_HOLD
 
     bit_model = br.model if on_bottom else "off_bottom"
-    if bit_model == "detournay":
-        raise NotImplementedError("bit_rock.model 'detournay' is not implemented yet")
     SP[L.SP_BIT_MODEL] = BIT_MODELS[bit_model]
     SP[L.SP_KC] = br.contact_stiffness
     types = bundle.component_types
@@ -303,6 +302,14 @@ def build_model(plan: WellPlan, trajectory: Trajectory, bundle: SegmentBundle | 
     SP[L.SP_KR] = br.rop_coefficient
     SP[L.SP_S0] = br.undulation_amplitude
     SP[L.SP_NB] = br.undulation_lobes
+    SP[L.SP_DT_A] = bundle.bit_diameter / 2.0
+    SP[L.SP_DT_EPS] = br.specific_energy
+    SP[L.SP_DT_ZETA] = br.cutting_force_ratio
+    SP[L.SP_DT_SIGMA] = br.contact_stress
+    SP[L.SP_DT_ELL] = br.wear_flat_length
+    SP[L.SP_DT_MU] = br.contact_friction
+    SP[L.SP_DT_GAMMA] = br.bit_geometry
+    SP[L.SP_DT_OMEGA_S] = br.stick_speed
     SP[L.SP_WOB_SET] = op.wob_setpoint
     ad = op.autodriller
     SP[L.SP_KP_AD] = ad.wob_gain
@@ -381,8 +388,14 @@ def build_model(plan: WellPlan, trajectory: Trajectory, bundle: SegmentBundle | 
 
 def _stuck_speed(plan: WellPlan) -> float:
     """Bit speed below which the bit is on the static (rising) branch of its law, rad/s."""
+    from drillsim.kernels.bit_rock import bit_friction_peak
+
     br = plan.bit_rock
-    if br.model == "yigit" and br.b3 > 0:
-        # peak of tanh(b1 W) + b2 W/(1 + b3 W^2) is near W = 1/sqrt(b3)
-        return 1.0 / math.sqrt(br.b3)
-    return 0.05
+    if br.model == "yigit":
+        # the speed of the peak of tanh(b1 W) + b2 W/(1 + b3 W^2) (0.54 rad/s by default)
+        speed, _ = bit_friction_peak(br.b1, br.b2, br.b3)
+        if math.isfinite(speed):
+            return float(speed)
+        return 0.05
+    # detournay: the friction term is stuck within a few regularisation speeds
+    return 2.0 * br.stick_speed

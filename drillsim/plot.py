@@ -5,8 +5,6 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-import numpy as np
-
 from drillsim.summary import RunFileError, open_run
 
 RPM = 60.0 / (2.0 * math.pi)

@@ -14,7 +14,7 @@ import signal
 import time as _time
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable
+from typing import Callable, Self
 
 import numpy as np
 
@@ -66,7 +66,7 @@ class _StopSignals:
     def name(self) -> str:
         return signal.Signals(self.signum).name if self.signum is not None else ""
 
-    def __enter__(self) -> "_StopSignals":
+    def __enter__(self) -> Self:
         for sig in (signal.SIGINT, signal.SIGTERM):
             try:
                 self._old[sig] = signal.signal(sig, self._handler)

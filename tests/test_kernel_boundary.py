@@ -64,7 +64,8 @@ print(json.dumps({"asked": asked, "errors": errors}))
 
 def _python(script: str, module: str):
     proc = subprocess.run([sys.executable, "-c", script, module, json.dumps(FORBIDDEN)],
-                          capture_output=True, text=True, timeout=120, cwd=ROOT)
+                          capture_output=True, text=True, timeout=120, cwd=ROOT,
+                          check=False)
     assert proc.returncode == 0, proc.stderr
     return json.loads(proc.stdout.strip().splitlines()[-1])
 

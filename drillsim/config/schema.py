@@ -197,6 +197,9 @@ COMPONENT_TYPES = (
 
 # --------------------------------------------------------------------------- machinery
 class BitRock(Strict):
+    """MODEL.md 4. `yigit`: contact spring on an undulating face, velocity-weakening torque
+    and ROP = K_r WOB Omega; `detournay`: the same contact with the depth-of-cut law."""
+
     model: Literal["yigit", "detournay", "spring"] = "yigit"
     contact_stiffness: PositiveStiffness = 1.0e8
     contact_damping_ratio: Annotated[float, Field(ge=0)] = 0.2
@@ -207,6 +210,14 @@ class BitRock(Strict):
     b2: Annotated[float, Field(ge=0)] = 8.5
     b3: Annotated[float, Field(ge=0)] = 5.47
     rop_coefficient: _q("rop_coefficient", Field(ge=0)) = 5.9e-9
+    # detournay (depth of cut; illustrative PDC values in medium-hard rock [DEF])
+    specific_energy: PositivePressure = Field(150e6, description="intrinsic specific energy, Pa")
+    cutting_force_ratio: Annotated[float, Field(gt=0)] = 0.7
+    contact_stress: PositivePressure = Field(60e6, description="Pa")
+    wear_flat_length: NonNegLength = Field(0.002, description="total over the blades, m")
+    contact_friction: Annotated[float, Field(ge=0)] = 0.3
+    bit_geometry: Annotated[float, Field(gt=0)] = 1.0
+    stick_speed: AngularSpeedPos = Field(0.05, description="sign regularisation, rad/s")
 
 
 class TopDrive(Strict):
@@ -229,6 +240,8 @@ class TopDrive(Strict):
     soft_torque_impedance: _q("torsional_impedance", Field(gt=0)) | None = Field(
         None, description="N m s/rad; default: the top pipe's sqrt(G rho) I_p")
     soft_torque_filter: PositiveTime = Field(2.0, description="low-pass time constant, s")
+    soft_torque_max_cut: Annotated[float, Field(gt=0, le=1)] = Field(
+        0.5, description="largest speed reduction, fraction of the set speed")
 
 
 class Autodriller(Strict):

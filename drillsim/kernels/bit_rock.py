@@ -35,6 +35,36 @@ def bit_friction_factor(omega, b1, b2, b3):
 
 
 @kernel
+def bit_friction_peak(b1, b2, b3):
+    """Speed W_p (rad/s) and value of the maximum of tanh(b1 W) + b2 W / (1 + b3 W^2), W > 0.
+
+    The hump alone peaks at 1/sqrt(b3); the rising tanh moves the peak of the sum higher
+    (LIT-6: 0.542 rad/s, factor 2.543, against 0.428 rad/s for the hump). Bisection on the
+    slope, which is b1 + b2 > 0 at W = 0. Returns (inf, nan) when the slope stays >= 0 up
+    to 1e6 rad/s (no interior peak, e.g. b2 = 0).
+    """
+    lo = 0.0
+    hi = 1.0 / math.sqrt(b3) if b3 > 0.0 else 1.0
+    # the peak lies where the slope first turns negative (a zero slope from tanh underflow
+    # at high speed is not a peak)
+    while bit_friction_factor(hi, b1, b2, b3)[1] >= 0.0:
+        lo = hi
+        hi *= 2.0
+        if hi > 1.0e6:
+            return math.inf, math.nan
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if mid <= lo or mid >= hi:
+            break
+        if bit_friction_factor(mid, b1, b2, b3)[1] >= 0.0:
+            lo = mid
+        else:
+            hi = mid
+    w_peak = 0.5 * (lo + hi)
+    return w_peak, bit_friction_factor(w_peak, b1, b2, b3)[0]
+
+
+@kernel
 def yigit_contact(x_bit, v_bit, theta_bit, omega_bit, x_rock, rop, kc, cc, s0, nb, mub_rb,
                   b1, b2, b3, cutting):
     """Bit-rock forces at one instant.

@@ -38,7 +38,7 @@ import math
 import numpy as np
 
 from drillsim.kernels.bit_rock import linear_rop, yigit_contact
-from drillsim.kernels.boundaries import agitator_force, smooth_ramp
+from drillsim.kernels.boundaries import agitator_force_at, smooth_ramp
 from drillsim.kernels.friction import G_AX, G_TAN, MODE_AX, MODE_TAN, N_FRICTION_STATES, SLIP
 from drillsim.kernels.jit import kernel
 from drillsim.kernels.mud_motor import pdm_torque
@@ -91,9 +91,6 @@ from drillsim.layout import (
     NP_RC,
     NP_SIN,
     NP_W,
-    SP_AG_F0,
-    SP_AG_FA,
-    SP_AG_FREQ,
     SP_B1,
     SP_B2,
     SP_B3,
@@ -123,6 +120,7 @@ from drillsim.layout import (
     SP_RAMP,
     SP_S0,
     SP_TD_CONTROL,
+    SP_TD_CUT,
     SP_TD_FBASE,
     SP_TD_KI,
     SP_TD_KP,
@@ -166,7 +164,7 @@ def top_drive_acceleration(t, SP):
     return SP[SP_OMEGA_SET] * smooth_ramp_rate(t, SP[SP_RAMP])
 
 
-TRACK_TIME = 1.0e-2  # s: soft_torque low-pass tracking the string torque during the ramp
+TRACK_TIME = 1.0e-4  # s: soft_torque low-pass tracking the string torque during the ramp
 
 
 @kernel
@@ -178,9 +176,11 @@ def quill_rates(t, y, b, SP, tau0, dy):
       none:        T_drive = T_q(w_q, f_s(t)) from the Kloss curve (TD_TORQUE not used)
       pi:          T_cmd = K_p e + K_i int(e), int(e)' = e unless saturated (anti-windup),
                    tau_e T_drive' = T_cmd - T_drive
-      soft_torque: as pi with W_ref = W_set - (tau_0 - tau_lp)/Z_c after the ramp,
-                   T_f tau_lp' = tau_0 - tau_lp. During the ramp step.py holds
-                   tau_lp = tau_0; here tau_lp follows tau_0 with the lag TRACK_TIME.
+      soft_torque: as pi with W_ref = W_set - cut after the ramp, cut = (tau_0 -
+                   tau_lp)/Z_c limited to +-SP_TD_CUT W_set; T_f tau_lp' = tau_0 - tau_lp.
+                   During the ramp step.py holds tau_lp = tau_0; here tau_lp follows
+                   tau_0 with the lag TRACK_TIME (stiff, but BDF does not mind).
+    Keep in step with `step.top_drive_update` (the same control law, discrete there).
     """
     w = y[b + W_TD]
     n_g = SP[SP_TD_NG]
@@ -203,7 +203,14 @@ def quill_rates(t, y, b, SP, tau0, dy):
         if t < SP[SP_RAMP]:
             dy[b + TD_TLP] = (tau0 - tlp) / TRACK_TIME
         else:
-            ref -= (tau0 - tlp) / SP[SP_TD_Z]
+            # the reduction is limited to SP_TD_CUT x the set speed (quill never stalls)
+            cut = (tau0 - tlp) / SP[SP_TD_Z]
+            limit = SP[SP_TD_CUT] * abs(SP[SP_OMEGA_SET])
+            if cut > limit:
+                cut = limit
+            elif cut < -limit:
+                cut = -limit
+            ref -= cut
             dy[b + TD_TLP] = (tau0 - tlp) / SP[SP_TD_TF]
     error = ref - w
     # torque ceiling: breakdown torque at the quill (field weakening above the base
@@ -351,7 +358,7 @@ def evaluate(t, y, NP, SP, dy, f, tau, aux, g):
     independent = SP[SP_COUPLING] != 0.0
     nf_avg = SP[SP_NF_AVG]
     v_s = SP[SP_V_B]
-    f_ag = agitator_force(t, SP[SP_AG_F0], SP[SP_AG_FA], SP[SP_AG_FREQ], SP[SP_RAMP])
+    f_ag = agitator_force_at(t, SP)
     p_fric = 0.0
     p_grav = 0.0
     p_ag = 0.0

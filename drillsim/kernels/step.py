@@ -23,7 +23,7 @@ import math
 import numpy as np
 from drillsim.kernels.jit import kernel
 
-from drillsim.kernels.bit_rock import linear_rop, yigit_contact
+from drillsim.kernels.bit_rock import detournay_contact, linear_rop, yigit_contact
 from drillsim.kernels.boundaries import agitator_force_at, autodriller_feed, smooth_ramp
 from drillsim.kernels.friction import (
     MODE_AX,
@@ -95,6 +95,14 @@ from drillsim.layout import (
     SP_CC,
     SP_COUPLING,
     SP_DELTA0,
+    SP_DT_A,
+    SP_DT_ELL,
+    SP_DT_EPS,
+    SP_DT_GAMMA,
+    SP_DT_MU,
+    SP_DT_OMEGA_S,
+    SP_DT_SIGMA,
+    SP_DT_ZETA,
     SP_FEED_MAX,
     SP_FLOW,
     SP_GRAV,
@@ -117,6 +125,7 @@ from drillsim.layout import (
     SP_PDM_VR,
     SP_RAMP,
     SP_TD_CONTROL,
+    SP_TD_CUT,
     SP_TD_FBASE,
     SP_TD_KI,
     SP_TD_KP,
@@ -190,7 +199,7 @@ def top_drive_update(t, h, y, b, SP, tau0):
             y[b + TD_TLP] = tau0
         # the reduction is limited to half the set speed so the quill never stalls
         cut = (tau0 - y[b + TD_TLP]) / SP[SP_TD_Z]
-        limit = 0.5 * abs(SP[SP_OMEGA_SET])
+        limit = SP[SP_TD_CUT] * abs(SP[SP_OMEGA_SET])
         if cut > limit:
             cut = limit
         elif cut < -limit:
@@ -306,7 +315,13 @@ def step(y, fs, NP, SP, E, t, h, f, tau, v_old, w_old, aux):
     contact = 0.0
     rop = 0.0
     bit_model = SP[SP_BIT_MODEL]
-    if bit_model != 0.0:
+    if bit_model == 3.0:
+        # depth-of-cut law (Detournay & Defourny 1992)
+        wob, tob, tob_slope, contact, rop = detournay_contact(
+            x_bit, v_bit, th_bit, w_bit, y[b + X_ROCK], aux[A_ROP], SP[SP_KC], SP[SP_CC],
+            SP[SP_DT_A], SP[SP_DT_EPS], SP[SP_DT_ZETA], SP[SP_DT_SIGMA], SP[SP_DT_ELL],
+            SP[SP_DT_MU], SP[SP_DT_GAMMA], SP[SP_DT_OMEGA_S])
+    elif bit_model != 0.0:
         x_rock = y[b + X_ROCK]
         # the rock face advances at the ROP of the previous step
         rop = aux[A_ROP]

@@ -45,7 +45,7 @@ def invoke(*args, code: int):
 
 def drillsim(*args, **kwargs) -> subprocess.CompletedProcess:
     return subprocess.run([str(DRILLSIM), *map(str, args)], capture_output=True, text=True,
-                          timeout=120, **kwargs)
+                          timeout=120, check=False, **kwargs)
 
 
 def edited_plan(tmp_path: Path, *replacements: tuple[str, str]) -> tuple[Path, str]:
@@ -255,7 +255,7 @@ def _wait_for(path: Path, proc: subprocess.Popen, timeout: float = 60.0) -> None
     deadline = time.monotonic() + timeout
     while not path.exists():
         if proc.poll() is not None:
-            out, err = proc.communicate()
+            _, err = proc.communicate()
             pytest.fail(f"drillsim ended early ({proc.returncode}) before writing: {err}")
         if time.monotonic() > deadline:
             proc.kill()

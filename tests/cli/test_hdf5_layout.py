@@ -74,7 +74,7 @@ def any_run(request) -> Path:
 
 # --------------------------------------------------------------------------- datasets
 def test_every_dataset_of_the_table(any_run):
-    nt = int(round(DURATION / INTERVAL)) + 1  # with the initial sample at t = 0
+    nt = round(DURATION / INTERVAL) + 1  # with the initial sample at t = 0
     with h5py.File(any_run, "r") as f:
         assert f["time"].shape == (nt,)
         assert f["time"].attrs["units"] == "s"
@@ -250,7 +250,7 @@ def test_sample_count_at_the_output_interval(tmp_path, interval):
     duration = 10.0
     out = run(HORIZONTAL, tmp_path / "ten.h5", "--duration", str(duration),
               "--set", f"simulation.output.interval={interval}")
-    n_expected = int(round(duration / interval)) + 1
+    n_expected = round(duration / interval) + 1
     with h5py.File(out, "r") as f:
         t = f["time"][:]
         assert len(t) == n_expected
@@ -281,7 +281,8 @@ def test_memory_does_not_grow_with_duration(tmp_path):
     for duration in (20, 200):
         out = tmp_path / f"run{duration}.h5"
         proc = subprocess.run([sys.executable, "-c", _RSS_SCRIPT, str(HORIZONTAL), str(out),
-                               str(duration)], capture_output=True, text=True, timeout=300)
+                               str(duration)], capture_output=True, text=True, timeout=300,
+                              check=False)
         assert proc.returncode == 0, proc.stderr
         peaks[duration] = int(proc.stdout.strip().splitlines()[-1]) / 1024  # MiB
         with h5py.File(out, "r") as f:

@@ -118,7 +118,7 @@ class Run:
         self.model = model
         self.solver = solver if solver is not None else make_solver(model)[0]
         first = self.solver.initial_sample()
-        chunk = self.solver.run_chunk(int(round(duration / self.solver.sample_interval)))
+        chunk = self.solver.run_chunk(round(duration / self.solver.sample_interval))
         self.status = chunk.status
         self.time = np.concatenate([first.time, chunk.time])
         self.out = np.concatenate([first.out, chunk.out], axis=1)

@@ -19,6 +19,7 @@ from scipy.optimize import brentq
 
 from drillsim.kernels.bit_rock import (
     bit_friction_factor,
+    bit_friction_peak,
     detournay_contact,
     detournay_law,
     linear_rop,
@@ -232,6 +233,15 @@ def test_yigit_peak_near_043_about_25x_high_speed():
     # and 2.31x the value at the 150 rpm default bit speed (1.0989)
     at_150 = bit_friction_factor(150 * RPM, B1, B2, B3)[0]
     assert peak / at_150 == pytest.approx(2.31, abs=0.01)
+    # bit_friction_peak finds the same peak by bisection on the slope (to ~1e-15); the
+    # grid search above is within its 1e-4 rad/s spacing, its value within 1e-7
+    w_p, f_p = bit_friction_peak(B1, B2, B3)
+    assert w_p == pytest.approx(w_peak, abs=1e-4)
+    assert f_p == pytest.approx(peak, abs=1e-7)
+    assert f_p >= peak
+    # no interior peak without the hump
+    w_none, _ = bit_friction_peak(B1, 0.0, B3)
+    assert w_none == math.inf
 
 
 def test_yigit_contact_geometry_and_switches():

@@ -12,9 +12,9 @@ Mud damping in the references. The dynamic model has per-length mud damping that
 static model does not: torsional c_v' (N m s/rad per m) and axial c_h' (N s/m per m).
 In a steady state every node moves with the same speed, so they add exactly
 c_v' L omega to the surface torque and c_h' L v_trip to the pick-up hookload
-(subtract for slack-off). The defaults are kept and these terms are *added to the
-static references* (rather than setting the damping to 0), so the check also covers
-the damping terms. (In the build the axial damping force below it passes through the
+(subtract for slack-off). The damping is left on (the defaults of the time, written
+out in dyn_helpers.HORIZONTAL_WELL: c_v' = 0.05, c_h' = 2.0) and these terms are *added
+to the static references* rather than set to 0, so the check covers them too. (In the build the axial damping force below it passes through the
 capstan, a second-order effect: 2 N s/m per m x 2870 m x 0.1 m/s = 0.6 kN, capstan
 excess ~ 0.4 x that, < 0.1 % of the hookload.)
 """
@@ -45,7 +45,8 @@ REPO = Path(__file__).resolve().parents[2]
 
 def _viscous_torque(model, omega: float) -> float:
     """c_v' L omega: the torsional mud damping of a string turning rigidly, N m."""
-    return model.plan.simulation.torsional_damping_per_length * float(model.bundle.length.sum()) * omega
+    c_v = model.plan.simulation.torsional_damping_per_length
+    return c_v * float(model.bundle.length.sum()) * omega
 
 
 def _axial_damping(model, v: float) -> float:
@@ -298,7 +299,8 @@ def test_v6_axial_free_vibration_frequencies(free_vibration):
     # The axial top of the dynamic model is the hook (100 kg) on the drill line
     # (1e9 N/m) tied to the held block: the exact lumped reference is the chain with the
     # hook as an extra node, fixed at the block.
-    f_hook = chain_frequencies(np.r_[rig.hook_mass, b.mass], np.r_[rig.drill_line_stiffness, b.k_axial],
+    f_hook = chain_frequencies(np.r_[rig.hook_mass, b.mass],
+                               np.r_[rig.drill_line_stiffness, b.k_axial],
                                n_modes=3, top="fixed", bottom="free")
     f_fixed = axial_frequencies(b, n_modes=3, top="fixed", bottom="free")
     t = r.time
@@ -395,8 +397,7 @@ def test_v14_energy_audit(case, tmp_path):
     assert result.complete
     with h5py.File(path, "r") as f:
         stored = json.loads(f.attrs["energy_audit"])
-        e = {name.split("/")[1]: f[name][:] for name in
-             [f"energy/{k}" for k in f["energy"].keys()]}
+        e = {key: f["energy"][key][:] for key in f["energy"]}
     assert stored == pytest.approx(result.energy, rel=1e-12)
     # MODEL.md V14: residual below 0.5 % of the input work. Symplectic Euler conserves a
     # modified energy, so the residual is an O(dt) oscillation, not a drift: measured
@@ -433,8 +434,8 @@ def test_fixed_step_convergence_drilling():
         w = r.window(20.0, 120.0)
         bit = r.out[L.O_BIT_OMEGA]
         ups = dh.upward_crossings(r.time[w], bit[w], 10.0)
-        stats[dt] = dict(mean=bit[w].mean(), std=bit[w].std(), wob=r.out[L.O_WOB][w].mean(),
-                         period=np.diff(ups).mean())
+        stats[dt] = {"mean": bit[w].mean(), "std": bit[w].std(),
+                     "wob": r.out[L.O_WOB][w].mean(), "period": np.diff(ups).mean()}
     coarse, fine = stats[0.002], stats[0.001]
     # a real stick-slip limit cycle, not a steady rotation
     assert coarse["std"] > 0.5 * 60.0 * RPM

@@ -1,0 +1,480 @@
+"""Field-data readers for friction tuning: CSV and LAS files to canonical SI channels.
+
+A field file is a table of rows (one per bit depth or time sample) whose columns are
+recognised by name. A column whose header is a *canonical name* followed by a *unit
+suffix* loads directly (the convention of the Volve extracts): ``md_m``,
+``bit_depth_ft``, ``hookload_kN``, ``wob_klbf``, ``surface_torque_kNm``,
+``off_bottom_torque_ftlbf``, ``rop_m_per_h``, ``surface_rpm`` (rpm implied). Any other
+header is mapped with ``--column CANONICAL=HEADER[:UNIT]``; in a LAS file the curve's
+unit field is used when it has one, and a few common mnemonics (DEPT, BDEP, HKLD, WOB,
+TQA, RPM, ROP) are recognised.
+
+Values are converted once, here, to SI (m, N, N m, m/s, kg/m3), except rotary speeds
+which stay in rpm (the plan unit). Missing cells (empty, ``NA``, ``NaN``, ``null``,
+``-999.25`` and the LAS NULL value) become NaN; what to do with them is the caller's
+choice (`drillsim.tuning` drops them and counts them). Every problem with the file
+raises `FieldDataError` (exit code 2) with a message that says what to change.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from drillsim.errors import FieldDataError
+
+# canonical name -> quantity kind
+CANONICAL: dict[str, str] = {
+    "bit_depth": "length",
+    "md": "length",
+    "hookload": "force",
+    "wob": "force",
+    "surface_torque": "torque",
+    "surface_rpm": "rotary_speed",
+    "rop": "speed",
+    "pick_up_hookload": "force",
+    "slack_off_hookload": "force",
+    "rotating_hookload": "force",
+    "off_bottom_torque": "torque",
+    "bit_diameter": "length",
+    "mud_density": "density",
+}
+DEPTH_NAMES = ("bit_depth", "md")  # bit_depth wins when both are present
+
+# the unit every kind is stored in
+TARGET_UNIT = {
+    "length": "m",
+    "force": "N",
+    "torque": "N*m",
+    "rotary_speed": "rpm",
+    "speed": "m/s",
+    "density": "kg/m**3",
+}
+KIND_WORDS = {
+    "length": "a length",
+    "force": "a force",
+    "torque": "a torque",
+    "rotary_speed": "a rotary speed",
+    "speed": "a speed",
+    "density": "a density",
+}
+
+# unit suffixes (lower case) -> pint unit, per kind
+SUFFIXES: dict[str, dict[str, str]] = {
+    "length": {"m": "m", "ft": "ft", "mm": "mm", "in": "inch", "cm": "cm"},
+    "force": {"n": "N", "kn": "kN", "mn": "MN", "dan": "daN", "lbf": "lbf", "klbf": "klbf",
+              "kip": "klbf", "kips": "klbf"},
+    "torque": {"nm": "N*m", "knm": "kN*m", "n_m": "N*m", "kn_m": "kN*m", "ftlbf": "ft*lbf",
+               "lbfft": "ft*lbf", "ft_lbf": "ft*lbf", "kftlbf": "1000*ft*lbf",
+               "klbfft": "1000*ft*lbf", "kft_lbf": "1000*ft*lbf"},
+    "rotary_speed": {"rpm": "rpm", "rad_per_s": "rad/s"},
+    "speed": {"m_per_h": "m/h", "m_per_hr": "m/h", "ft_per_h": "ft/h", "ft_per_hr": "ft/h",
+              "m_per_s": "m/s", "mph": "m/h", "fph": "ft/h"},
+    "density": {"sg": "sg", "kg_per_m3": "kg/m**3", "kgm3": "kg/m**3", "ppg": "ppg",
+                "g_per_cm3": "g/cm**3"},
+}
+# canonical names whose bare header carries an implied unit
+IMPLIED_UNIT = {"surface_rpm": "rpm"}
+
+# common LAS / WITSML mnemonics (upper case) -> canonical name
+LAS_MNEMONICS = {
+    "DEPT": "md", "DEPTH": "md", "MD": "md", "DMEA": "md", "HDTH": "md", "TDEP": "md",
+    "BDEP": "bit_depth", "BITDEP": "bit_depth", "BIT_DEPTH": "bit_depth", "DBTM": "bit_depth",
+    "BDTI": "bit_depth",
+    "HKLD": "hookload", "HKLA": "hookload", "HKL": "hookload", "HOOKLOAD": "hookload",
+    "WOB": "wob", "SWOB": "wob", "WOBA": "wob",
+    "TQA": "surface_torque", "TORQUE": "surface_torque", "STOR": "surface_torque",
+    "TORQ": "surface_torque", "TQ": "surface_torque",
+    "RPM": "surface_rpm", "SRPM": "surface_rpm", "RPMA": "surface_rpm",
+    "ROP": "rop", "ROPA": "rop",
+}
+
+MISSING_TOKENS = {"", "na", "n/a", "nan", "null", "none", "-", "--", "-999.25", "-999.250"}
+
+
+@dataclass(frozen=True)
+class ColumnSpec:
+    """Where a canonical channel comes from: the header (or LAS mnemonic) and its unit."""
+
+    canonical: str
+    header: str
+    unit: str  # as written (suffix or --column unit)
+    factor: float  # multiply file values by this to get the target unit
+
+
+@dataclass
+class FieldData:
+    """A field-data file read into canonical channels.
+
+    `values[name]` are float64 arrays (one per row, NaN where missing) in SI units (m,
+    N, N m, m/s, kg/m3; rotary speed in rpm). `lines[i]` is the file line of row i
+    (LAS: the data line counted from the ~A section), for messages.
+    """
+
+    path: Path
+    format: str  # "csv" | "las"
+    headers: list[str]  # every column header / curve mnemonic in the file
+    columns: dict[str, ColumnSpec]
+    values: dict[str, np.ndarray]
+    lines: np.ndarray
+    notes: list[str] = field(default_factory=list)
+
+    @property
+    def n_rows(self) -> int:
+        return int(self.lines.size)
+
+    @property
+    def depth_name(self) -> str:
+        for name in DEPTH_NAMES:
+            if name in self.values:
+                return name
+        raise FieldDataError(f"{self.path}: no depth column")  # checked at read time
+
+    @property
+    def depth(self) -> np.ndarray:
+        return self.values[self.depth_name]
+
+    def has(self, name: str) -> bool:
+        return name in self.values
+
+    def describe(self, name: str) -> str:
+        spec = self.columns[name]
+        return f"{spec.header} [{spec.unit}]"
+
+
+# ------------------------------------------------------------------------------ units
+def _pint_factor(unit: str, kind: str) -> float:
+    from drillsim.units import registry
+
+    ureg = registry()
+    try:
+        q = ureg.Quantity(1.0, unit)
+        return float(q.to(TARGET_UNIT[kind]).magnitude)
+    except Exception:  # pint raises several types for unknown or mismatched units
+        raise ValueError(unit) from None
+
+
+def unit_factor(unit: str, kind: str) -> float:
+    """Factor from `unit` (a suffix such as 'kNm' or a pint unit such as 'kN*m') to the
+    stored unit of `kind`. Raises ValueError(unit) when unknown or of another dimension."""
+    text = unit.strip()
+    key = text.lower().replace(".", "_").replace(" ", "_").replace("/", "_per_")
+    if key in SUFFIXES[kind]:
+        return _pint_factor(SUFFIXES[kind][key], kind)
+    return _pint_factor(text, kind)
+
+
+def known_suffixes(kind: str) -> str:
+    seen = []
+    for name in ("m", "ft", "mm", "in", "N", "kN", "klbf", "lbf", "Nm", "kNm", "ftlbf",
+                 "kftlbf", "rpm", "m_per_h", "ft_per_h", "m_per_s", "sg", "kg_per_m3", "ppg"):
+        if name.lower() in SUFFIXES[kind]:
+            seen.append(name)
+    return ", ".join(seen)
+
+
+def _split_header(header: str) -> tuple[str, str | None] | None:
+    """(canonical, suffix or None) when `header` is a canonical name with an optional
+    unit suffix; None when it names no canonical channel. Longest names match first."""
+    low = header.strip().lower()
+    for name in sorted(CANONICAL, key=len, reverse=True):
+        if low == name:
+            return name, None
+        if low.startswith(name + "_"):
+            return name, header.strip()[len(name) + 1:]
+    return None
+
+
+# ------------------------------------------------------------------------------ mapping
+@dataclass(frozen=True)
+class ColumnMap:
+    """One ``--column CANONICAL=HEADER[:UNIT]`` option."""
+
+    canonical: str
+    header: str
+    unit: str | None
+
+
+def parse_column_option(text: str) -> ColumnMap:
+    """Parse ``CANONICAL=HEADER[:UNIT]``; FieldDataError with the fix when malformed."""
+    if "=" not in text:
+        raise FieldDataError(
+            f"--column {text!r}: expected CANONICAL=HEADER[:UNIT], e.g. "
+            "--column hookload=HKLD:klbf")
+    name, rest = text.split("=", 1)
+    name = name.strip().lower()
+    if name not in CANONICAL:
+        raise FieldDataError(
+            f"--column {text!r}: unknown channel {name!r}; channels are "
+            + ", ".join(CANONICAL))
+    header, unit = (rest.rsplit(":", 1) + [None])[:2] if ":" in rest else (rest, None)
+    header = header.strip()
+    if not header:
+        raise FieldDataError(f"--column {text!r}: the header after '=' is empty")
+    if unit is not None:
+        unit = unit.strip()
+        if not unit:
+            raise FieldDataError(f"--column {text!r}: the unit after ':' is empty")
+    return ColumnMap(name, header, unit)
+
+
+def _resolve_columns(headers: list[str], maps: list[ColumnMap], path: Path,
+                     header_units: dict[str, str] | None = None,
+                     aliases: dict[str, str] | None = None) -> dict[str, tuple[int, ColumnSpec]]:
+    """canonical -> (column index, spec). `header_units` gives a unit per header (LAS
+    curve units); `aliases` maps upper-case mnemonics to canonical names (LAS)."""
+    header_units = header_units or {}
+    by_lower: dict[str, int] = {}
+    for i, h in enumerate(headers):
+        by_lower.setdefault(h.strip().lower(), i)
+    found: dict[str, tuple[int, ColumnSpec]] = {}
+    mapped_headers: set[int] = set()
+
+    def spec_for(name: str, index: int, unit: str | None, how: str) -> tuple[int, ColumnSpec]:
+        kind = CANONICAL[name]
+        header = headers[index]
+        if unit is None:
+            raise FieldDataError(
+                f"{path}: column {header!r} ({how} {name}, {KIND_WORDS[kind]}) has no unit; "
+                f"add a suffix to the header ({name}_{known_suffixes(kind).split(', ')[0]}) "
+                f"or give it: --column {name}={header}:UNIT (UNIT one of "
+                f"{known_suffixes(kind)}, or any unit pint reads)")
+        try:
+            factor = unit_factor(unit, kind)
+        except ValueError:
+            raise FieldDataError(
+                f"{path}: column {header!r}: unknown unit {unit!r} for {name} "
+                f"({KIND_WORDS[kind]}); known suffixes: {known_suffixes(kind)}; or map it "
+                f"with --column {name}={header}:UNIT using a unit like "
+                f"{TARGET_UNIT[kind]!r}") from None
+        return index, ColumnSpec(name, header, unit, factor)
+
+    # explicit maps first
+    for m in maps:
+        index = by_lower.get(m.header.lower())
+        if index is None:
+            raise FieldDataError(
+                f"{path}: --column {m.canonical}={m.header}: no column {m.header!r} in the "
+                f"file; columns found: {', '.join(headers)}")
+        unit = m.unit
+        if unit is None:
+            split = _split_header(headers[index])
+            if split is not None and split[0] == m.canonical and split[1]:
+                unit = split[1]
+            elif header_units.get(headers[index]):
+                unit = header_units[headers[index]]
+            else:
+                unit = IMPLIED_UNIT.get(m.canonical)
+        if m.canonical in found:
+            raise FieldDataError(f"{path}: --column {m.canonical} is given twice")
+        found[m.canonical] = spec_for(m.canonical, index, unit, "mapped to")
+        mapped_headers.add(index)
+
+    # then headers that name a canonical channel themselves
+    for i, header in enumerate(headers):
+        if i in mapped_headers:
+            continue
+        split = _split_header(header)
+        name = suffix = None
+        if split is not None:
+            name, suffix = split
+            unit = suffix or header_units.get(header) or IMPLIED_UNIT.get(name)
+        elif aliases and header.strip().upper() in aliases:
+            name = aliases[header.strip().upper()]
+            unit = header_units.get(header) or IMPLIED_UNIT.get(name)
+        if name is None:
+            continue
+        if name in found:
+            previous = headers[found[name][0]]
+            if any(m.canonical == name for m in maps):
+                continue  # the explicit map wins over a look-alike header
+            raise FieldDataError(
+                f"{path}: two columns give {name}: {previous!r} and {header!r}; keep one, or "
+                f"choose with --column {name}=HEADER")
+        if unit is None and split is not None and suffix is None:
+            kind = CANONICAL[name]
+            raise FieldDataError(
+                f"{path}: column {header!r} has no unit suffix; rename it "
+                f"{name}_UNIT (UNIT one of {known_suffixes(kind)}) or map it with "
+                f"--column {name}={header}:UNIT")
+        found[name] = spec_for(name, i, unit, "read as")
+    return found
+
+
+def _require_depth(found: dict, headers: list[str], path: Path, las_index: str | None = None):
+    if any(name in found for name in DEPTH_NAMES):
+        return
+    if las_index is not None:
+        raise FieldDataError(
+            f"{path}: the LAS file has no depth curve: its index curve is {las_index} and no "
+            f"curve is a bit depth or measured depth; curves found: {', '.join(headers)}. "
+            "Map one with --column bit_depth=CURVE:UNIT (or md=CURVE:UNIT), or export the "
+            "log against depth")
+    raise FieldDataError(
+        f"{path}: no depth column; expected one of md_m / md_ft or bit_depth_m / "
+        f"bit_depth_ft (or map one with --column bit_depth=HEADER:UNIT); columns found: "
+        f"{', '.join(headers)}")
+
+
+# ------------------------------------------------------------------------------ values
+def _parse_cell(text: str, path: Path, line: int, header: str, null: float | None = None) -> float:
+    t = text.strip()
+    if t.lower() in MISSING_TOKENS:
+        return math.nan
+    try:
+        value = float(t)
+    except ValueError:
+        raise FieldDataError(
+            f"{path} line {line}, column {header!r}: {t!r} is not a number; fix the value "
+            "or leave the cell empty (a missing value is dropped and counted)") from None
+    if not math.isfinite(value):
+        if math.isnan(value):
+            return math.nan
+        raise FieldDataError(
+            f"{path} line {line}, column {header!r}: {t!r} is not finite; fix the value or "
+            "leave the cell empty")
+    if null is not None and value == null:
+        return math.nan
+    return value
+
+
+_COMMENT = re.compile(r"^\s*#")
+
+
+def read_csv(path: Path | str, columns: list[ColumnMap] | None = None) -> FieldData:
+    """Read a CSV field file (comma, semicolon or tab separated; '#' comment lines and
+    blank lines skipped; the first other line is the header)."""
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8-sig")
+    except FileNotFoundError:
+        raise FieldDataError(f"field data file not found: {p}") from None
+    except IsADirectoryError:
+        raise FieldDataError(f"{p} is a folder, not a field data file") from None
+    except UnicodeDecodeError as exc:
+        raise FieldDataError(f"{p} is not UTF-8 text ({exc}); save it as UTF-8 CSV") from None
+    except OSError as exc:
+        raise FieldDataError(f"cannot read {p}: {exc}") from None
+    lines = text.splitlines()
+    numbered = [(n, s) for n, s in enumerate(lines, start=1)
+                if s.strip() and not _COMMENT.match(s)]
+    if not numbered:
+        raise FieldDataError(f"{p} is empty: expected a header row and data rows")
+    header_line = numbered[0][1]
+    delimiter = ","
+    for cand in (",", ";", "\t"):
+        if cand in header_line:
+            delimiter = cand
+            break
+    reader = csv.reader([s for _, s in numbered], delimiter=delimiter)
+    rows = list(reader)
+    headers = [h.strip() for h in rows[0]]
+    found = _resolve_columns(headers, list(columns or []), p)
+    _require_depth(found, headers, p)
+    data_rows = rows[1:]
+    line_no = np.array([n for n, _ in numbered[1:]], dtype=np.int64)
+    values: dict[str, np.ndarray] = {}
+    for name, (index, spec) in found.items():
+        out = np.empty(len(data_rows))
+        for r, row in enumerate(data_rows):
+            cell = row[index] if index < len(row) else ""
+            out[r] = _parse_cell(cell, p, int(line_no[r]), spec.header)
+        values[name] = out * spec.factor
+    return FieldData(p, "csv", headers, {k: v[1] for k, v in found.items()}, values, line_no)
+
+
+def read_las(path: Path | str, columns: list[ColumnMap] | None = None) -> FieldData:
+    """Read a LAS 1.2/2.0 file with lasio. Curves are matched by mnemonic (canonical
+    names with or without a unit suffix, and the common mnemonics of LAS_MNEMONICS);
+    the unit comes from the curve's unit field or the suffix."""
+    p = Path(path)
+    if not p.is_file():
+        raise FieldDataError(f"field data file not found: {p}")
+    try:
+        import lasio
+    except ImportError:  # pragma: no cover - a declared dependency
+        raise FieldDataError("reading LAS files needs lasio: pip install lasio") from None
+    try:
+        las = lasio.read(str(p), ignore_header_errors=False)
+    except Exception as exc:  # lasio raises many types for malformed files
+        raise FieldDataError(
+            f"{p} cannot be read as LAS: {type(exc).__name__}: {exc}; check the ~V, ~C and "
+            "~A sections (or export the log as CSV)") from None
+    curves = list(las.curves)
+    if not curves:
+        raise FieldDataError(f"{p}: the LAS file has no curves (~C section empty)")
+    headers = [c.mnemonic for c in curves]
+    units = {c.mnemonic: (c.unit or "").strip() for c in curves}
+    found = _resolve_columns(headers, list(columns or []), p, header_units=units,
+                             aliases=LAS_MNEMONICS)
+    index_curve = curves[0]
+    index_kind_is_length = False
+    if index_curve.unit:
+        try:
+            unit_factor(index_curve.unit, "length")
+            index_kind_is_length = True
+        except ValueError:
+            index_kind_is_length = False
+    if not any(n in found for n in DEPTH_NAMES) and index_kind_is_length \
+            and index_curve.mnemonic.upper() not in ("TIME", "ETIM", "INDEX"):
+        found["md"] = (0, ColumnSpec("md", index_curve.mnemonic, index_curve.unit,
+                                     unit_factor(index_curve.unit, "length")))
+    _require_depth(found, headers, p,
+                   las_index=f"{index_curve.mnemonic} [{index_curve.unit or 'no unit'}]")
+    try:
+        null = float(las.well["NULL"].value)
+    except Exception:
+        null = None
+    n = None
+    values: dict[str, np.ndarray] = {}
+    for name, (index, spec) in found.items():
+        raw = curves[index].data
+        try:
+            arr = np.asarray(raw, dtype=float)
+        except (TypeError, ValueError):
+            bad = next((str(v) for v in raw if _not_number(v)), "?")
+            raise FieldDataError(
+                f"{p}: curve {spec.header!r} holds a non-numeric value {bad!r}; fix it or use "
+                f"the NULL value {null if null is not None else -999.25}") from None
+        arr = arr.copy()
+        if null is not None:
+            arr[arr == null] = np.nan
+        bad = np.isinf(arr)
+        if bad.any():
+            raise FieldDataError(
+                f"{p}: curve {spec.header!r} row {int(np.flatnonzero(bad)[0]) + 1} is not finite")
+        values[name] = arr * spec.factor
+        n = arr.size
+    lines = np.arange(1, (n or 0) + 1, dtype=np.int64)
+    return FieldData(p, "las", headers, {k: v[1] for k, v in found.items()}, values, lines,
+                     notes=[f"LAS rows are numbered from the first line of the ~A section"])
+
+
+def _not_number(v) -> bool:
+    try:
+        float(v)
+        return False
+    except (TypeError, ValueError):
+        return True
+
+
+def read_field_data(path: Path | str, columns: list[ColumnMap] | list[str] | None = None) -> FieldData:
+    """Read a CSV or LAS field file (by its extension: .las is LAS, anything else CSV).
+
+    `columns` are ``--column`` maps, as ColumnMap or as the option text.
+    """
+    maps = [c if isinstance(c, ColumnMap) else parse_column_option(c) for c in (columns or [])]
+    p = Path(path)
+    if p.suffix.lower() == ".las":
+        return read_las(p, maps)
+    if p.is_file():
+        with p.open("rb") as handle:
+            head = handle.read(64).lstrip()
+        if head.startswith(b"~V") or head.startswith(b"~v"):
+            return read_las(p, maps)
+    return read_csv(p, maps)
