@@ -247,8 +247,8 @@ class TopDrive(Strict):
 class Autodriller(Strict):
     """PI loop from the surface-WOB error to the block feed speed, rate-limited."""
 
-    wob_gain: Annotated[float, Field(ge=0)] = Field(2.0e-7, description="m/s per N")
-    integral_gain: Annotated[float, Field(ge=0)] = Field(4.0e-8, description="m/s per N s")
+    wob_gain: Annotated[float, Field(ge=0)] = Field(1.0e-6, description="m/s per N")
+    integral_gain: Annotated[float, Field(ge=0)] = Field(1.0e-7, description="m/s per N s")
     max_feed_rate: _q("speed", Field(gt=0)) = Field(0.02, description="m/s")
 
 
