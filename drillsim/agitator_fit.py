@@ -85,7 +85,7 @@ class BenchData:
         return np.asarray(values_si, dtype=float) / si_factor(unit)
 
 
-def _match_columns(header: list[str], source: str) -> tuple[dict[str, tuple[int, str]], list[str]]:
+def _match_columns(header: list[str]) -> tuple[dict[str, tuple[int, str]], list[str]]:
     """quantity -> (column index, unit suffix as written in the table); and problems."""
     found: dict[str, list[tuple[int, str, str]]] = {q: [] for q in QUANTITIES}
     problems: list[str] = []
@@ -204,7 +204,7 @@ def read_bench(path: Path | str) -> BenchData:
             f"{source}: the file is empty; expected a header line with the columns "
             f"{_expected_text()} and one row per measurement")
     header_line, header = rows[0]
-    chosen, problems = _match_columns(header, source)
+    chosen, problems = _match_columns(header)
     if problems:
         raise FieldDataError(_format(source, "cannot use the columns", problems))
 
@@ -553,10 +553,10 @@ def _yaml_snippet(fit: AgitatorFit) -> str:
         f"# agitator flow laws fitted by drillsim fit-agitator to {Path(d.source).name}",
         f"# ({d.n_points} points, {qmin:.4g}-{qmax:.4g} {d.unit_label('flow_rate')}, {fit.noise} errors);",
         "# put these keys on the agitator component of string: (keep its length, od, id)",
-        f"frequency_per_flow: {_yaml_float(cf)}  # Hz/(m3/s), s.e. {cf_se:.2g}; "
-        f"{cf * qref:.3g} Hz at {qref_text}",
-        f"force_per_flow_squared: {_yaml_float(cF)}  # N/(m3/s)^2, s.e. {cF_se:.2g}; "
-        f"{cF * qref**2 / 1e3:.3g} kN at {qref_text}",
+        (f"frequency_per_flow: {_yaml_float(cf)}  # Hz/(m3/s), s.e. {cf_se:.2g}; "
+         f"{cf * qref:.3g} Hz at {qref_text}"),
+        (f"force_per_flow_squared: {_yaml_float(cF)}  # N/(m3/s)^2, s.e. {cF_se:.2g}; "
+         f"{cF * qref**2 / 1e3:.3g} kN at {qref_text}"),
     ]
     if fit.frequency_offset is not None:
         p, se = fit.frequency_offset.parameters, fit.frequency_offset.standard_errors
@@ -583,8 +583,8 @@ def format_report(fit: AgitatorFit) -> str:
     n_q = int(np.unique(d.flow_rate).size)
     lines = [
         f"agitator bench fit: {d.source}",
-        f"  {d.n_points} points at {n_q} flow rates, {qmin:.4g}-{qmax:.4g} {qu}; "
-        f"{fit.noise} errors (weighted least squares); +- is 1 standard error",
+        (f"  {d.n_points} points at {n_q} flow rates, {qmin:.4g}-{qmax:.4g} {qu}; "
+         f"{fit.noise} errors (weighted least squares); +- is 1 standard error"),
     ]
 
     def law_line(label: str, lf: LawFit, key: str, y_unit: str, scale: float):

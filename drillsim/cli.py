@@ -93,8 +93,7 @@ def validate(
     set_: Optional[List[str]] = typer.Option(None, "--set", help=SET_HELP),
     as_json: bool = typer.Option(False, "--json", help="Print one JSON object on stdout."),
 ):
-    """Check a well plan and print derived quantities (depths, weights, natural
-    frequencies, stable time step).
+    """Check a well plan and print derived quantities (depths, weights, modes, stable dt).
 
     Example: drillsim validate configs/horizontal_well.yaml --json
     """
@@ -136,8 +135,9 @@ def torque_drag_cmd(
     tob: str = typer.Option("0", help="Torque on bit, e.g. '3 kN*m'."),
     as_json: bool = typer.Option(False, "--json", help="Print one JSON object on stdout."),
 ):
-    """Static soft-string torque and drag: pick-up, slack-off, rotating hookload and
-    off-bottom torque, with the axial force and torque along the string.
+    """Static soft-string torque and drag: pick-up, slack-off, rotating hookload, torque.
+
+    Also the axial force and torque along the string (--json).
 
     Example: drillsim torque-drag configs/horizontal_well.yaml --set wellbore.1.friction.kinetic=0.3
     """
@@ -304,8 +304,10 @@ def plot(
     run_file: Path = typer.Argument(..., help="HDF5 file written by drillsim run."),
     output: Optional[Path] = typer.Option(None, "-o", "--output", help="Figure file (default: RUN.png)."),
 ):
-    """The standard figure: bit speed, WOB, TOB, hookload, surface torque and ROP against
-    time; axial force and torque along the string at the end.
+    """The standard figure of a run: bit and surface histories, along-string profiles.
+
+    Bit speed, WOB, TOB, hookload, surface torque and ROP against time; axial force and
+    torque along the string at the end.
 
     Example: drillsim plot run.h5 -o run.png
     """
@@ -318,6 +320,16 @@ def plot(
             raise
         _fail(exc)
     _err(f"wrote {out}")
+
+
+def _register_commands() -> None:
+    """Commands that live in their own modules."""
+    from drillsim import cli_agitator
+
+    cli_agitator.register(app)
+
+
+_register_commands()
 
 
 if __name__ == "__main__":

@@ -28,9 +28,10 @@ def fit_agitator_cmd(
                               help="Error model: 'relative' (errors a fixed fraction of "
                                    "the value) or 'absolute' (equal errors)."),
 ):
-    """Fit the agitator flow laws f = c_f Q and F_a = c_F Q^2 (and dp = c_p Q^2 when the
-    file has a pressure drop) to bench data; print the estimates with standard errors,
-    the residuals and the YAML keys for the agitator component.
+    """Fit an agitator's flow laws f = c_f Q and F_a = c_F Q^2 to bench-test data.
+
+    Also dp = c_p Q^2 when the file has a pressure drop. Prints the estimates with
+    standard errors, the residuals and the YAML keys for the agitator component.
 
     Example: drillsim fit-agitator fielddata/agitator_bench_test.csv --plot fit.png
     """

@@ -153,7 +153,9 @@ def _pint_factor(unit: str, kind: str) -> float:
 
     ureg = registry()
     try:
-        q = ureg.Quantity(1.0, unit)
+        q = ureg.parse_expression(unit)
+        if not hasattr(q, "to"):
+            raise ValueError(unit)  # a bare number
         return float(q.to(TARGET_UNIT[kind]).magnitude)
     except Exception:  # pint raises several types for unknown or mismatched units
         raise ValueError(unit) from None

@@ -19,7 +19,14 @@ from typing import Callable, Self
 import numpy as np
 
 from drillsim import layout as L
-from drillsim.errors import ConfigError, OutputError, Problem, SimulationInterrupted, SolverError
+from drillsim.errors import (
+    ConfigError,
+    DrillsimError,
+    OutputError,
+    Problem,
+    SimulationInterrupted,
+    SolverError,
+)
 from drillsim.model import Model, build_model
 from drillsim.output import RunWriter, check_writable
 from drillsim.params import build_bundle
@@ -46,11 +53,12 @@ class RunResult:
 
 
 class _StopSignals:
-    """SIGINT/SIGTERM during a run. Once armed (from the creation of the output file
-    on) a signal only sets `signum`, which the run loop checks between chunks, so an
-    HDF5 write is never cut in half and no exception is raised inside library code
-    (where it may be swallowed, e.g. by a weakref callback). Before that, during the
-    set-up (JIT compilation may take a while), it also raises KeyboardInterrupt."""
+    """SIGINT/SIGTERM during a run. A signal only sets `signum`: the set-up checks it
+    between its steps and the run loop between chunks, so an HDF5 write is never cut in
+    half and no exception is raised inside library code, where it may be swallowed (a
+    weakref or an llvmlite callback) or break numba's compiler. Only a second signal
+    during the set-up (before `armed`; JIT compilation may take a while) raises
+    KeyboardInterrupt at once."""
 
     def __init__(self):
         self.signum: int | None = None
@@ -58,8 +66,14 @@ class _StopSignals:
         self._old: dict = {}
 
     def _handler(self, signum, frame):
+        again = self.signum is not None
         self.signum = signum
-        if not self.armed:
+        if again and not self.armed:
+            raise KeyboardInterrupt
+
+    def check(self) -> None:
+        """A set-up checkpoint: stop if a signal came."""
+        if self.signum is not None:
             raise KeyboardInterrupt
 
     @property
@@ -140,8 +154,10 @@ def run(loaded, output: Path, overwrite: bool = False,
     with _StopSignals() as stop:
         try:
             return _run(loaded, output, progress, duration, stop)
-        except KeyboardInterrupt:
-            if stop.signum is None:
+        except (KeyboardInterrupt, Exception) as exc:
+            # a failure after a signal during the set-up (e.g. numba's compiler, whose
+            # callback swallowed the KeyboardInterrupt of a second signal) is the interrupt
+            if stop.signum is None or stop.armed or isinstance(exc, DrillsimError):
                 raise
             raise SimulationInterrupted(f"interrupted ({stop.name}) before the simulation "
                                         f"started; {output} not written") from None
@@ -152,6 +168,7 @@ def _run(loaded, output: Path, progress, duration, stop: _StopSignals) -> RunRes
         model = prepare(loaded)
     except ValueError as exc:  # as drillsim.api: a plan the builders reject
         raise ConfigError([Problem("", str(exc))], str(loaded.path)) from None
+    stop.check()
     solver, limit = make_solver(model)
     plan = model.plan
     duration = float(duration if duration is not None else plan.simulation.duration)
@@ -168,9 +185,13 @@ def _run(loaded, output: Path, progress, duration, stop: _StopSignals) -> RunRes
     }
     resolved = model.resolved_parameters()
     resolved["integrator"] = settings
-    stop.armed = True  # from here on a signal only sets stop.signum (checked between chunks)
-    if stop.signum is not None:
-        raise KeyboardInterrupt
+    # the first calls compile the kernels (seconds, more on a cold cache): done before the
+    # output file exists, so that a signal meanwhile ends the run without leaving a file
+    stop.check()
+    first = solver.initial_sample()
+    solver.run_chunk(0)
+    stop.check()
+    stop.armed = True  # from here on: stop between chunks, the file kept, incomplete
     try:
         writer = RunWriter.create(output, model.bundle.md_node, loaded.text, resolved, settings,
                                   motor=model.motor, agitator=model.agitator_node >= 0)
@@ -185,7 +206,6 @@ def _run(loaded, output: Path, progress, duration, stop: _StopSignals) -> RunRes
         writer.append(chunk.time, chunk.out, chunk.onode, chunk.energy, chunk.energy[:, -1],
                       bit_depth)
 
-    first = solver.initial_sample()
     mech0 = float(first.energy[0, -1])
     write(first)
 

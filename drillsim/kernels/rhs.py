@@ -43,7 +43,6 @@ from drillsim.kernels.friction import G_AX, G_TAN, MODE_AX, MODE_TAN, N_FRICTION
 from drillsim.kernels.jit import kernel
 from drillsim.kernels.mud_motor import pdm_torque
 from drillsim.kernels.normal_force import soft_string_normal_force
-from drillsim.kernels.top_drive import induction_quill_torque, speed_loop_torque
 from drillsim.kernels.step import (
     A_AG,
     A_CONTACT,
@@ -60,6 +59,7 @@ from drillsim.kernels.step import (
     record,
     top_drive_speed,
 )
+from drillsim.kernels.top_drive import induction_quill_torque, speed_loop_torque
 from drillsim.layout import (
     E_AGITATOR,
     E_BIT,
@@ -193,7 +193,7 @@ def quill_rates(t, y, b, SP, tau0, dy):
     if control == 0.0:
         # V/f: the supply frequency puts the synchronous speed at the set quill speed
         f_s = SP[SP_TD_POLE_PAIRS] * n_g * SP[SP_OMEGA_SET] * ramp / (2.0 * math.pi)
-        t_q, slope = induction_quill_torque(w, f_s, SP[SP_TD_POLE_PAIRS], SP[SP_TD_TB],
+        t_q, _slope = induction_quill_torque(w, f_s, SP[SP_TD_POLE_PAIRS], SP[SP_TD_TB],
                                             SP[SP_TD_SLIP_B], SP[SP_TD_FBASE], n_g, t_lim)
         dy[b + W_TD] = (t_q - tau0) / SP[SP_J_TD]
         return t_q
@@ -327,7 +327,7 @@ def evaluate(t, y, NP, SP, dy, f, tau, aux, g):
     if bit_model != 0.0:
         cutting = 1.0 if bit_model == 1.0 else 0.0
         # contact force with the rock face at rest (ROP = 0) ...
-        wob, tob, slope, contact = yigit_contact(
+        wob, tob, _slope, contact = yigit_contact(
             x_bit, v_bit, th_bit, w_bit, y[b + X_ROCK], 0.0, SP[SP_KC], SP[SP_CC], SP[SP_S0],
             SP[SP_NB], SP[SP_MUB_RB], SP[SP_B1], SP[SP_B2], SP[SP_B3], cutting)
         if bit_model == 1.0 and wob > 0.0 and w_bit > 0.0:
@@ -345,7 +345,7 @@ def evaluate(t, y, NP, SP, dy, f, tau, aux, g):
     dp = 0.0
     if motor:
         w_house = y[3 * n + ib]
-        dp, t_motor, dtm = pdm_torque(SP[SP_FLOW], w_bit - w_house, SP[SP_PDM_VR],
+        dp, t_motor, _dtm = pdm_torque(SP[SP_FLOW], w_bit - w_house, SP[SP_PDM_VR],
                                       SP[SP_PDM_ETA], SP[SP_PDM_RLEAK], SP[SP_PDM_DPMAX])
         dy[b + TH_ROTOR] = w_bit
         dy[b + W_ROTOR] = (t_motor - tob) / SP[SP_PDM_JR]
@@ -483,18 +483,18 @@ def banded_jacobian(t, z, dz0, perm, NP, SP, lband, uband, n_band, jac):
         if group >= n_band:
             break
         for j in range(group, n_band, width):
-            # h_j = sqrt(eps) max(|z_j|, 1e-3), exactly representable increment
-            h = 1.4901161193847656e-08 * max(abs(z[j]), 1.0e-3)
+            # h_j = sqrt(eps) max(|z_j|, 1): the states are SI, O(1) or larger except the
+            # velocities, for which h = 1.5e-8 m/s stays far below the friction smoothing
+            # speed (the sharpest curvature) while the round-off eps |dz| / h stays small
+            h = 1.4901161193847656e-08 * max(abs(z[j]), 1.0)
             zp[j] = z[j] + h
             step[j] = zp[j] - z[j]
         rhs_permuted(t, zp, perm, NP, SP, y, dy, dz1)
         for j in range(group, n_band, width):
             lo = j - uband
-            if lo < 0:
-                lo = 0
+            lo = max(lo, 0)
             hi = j + lband + 1
-            if hi > m:
-                hi = m
+            hi = min(hi, m)
             for i in range(lo, hi):
                 jac[uband + i - j, j] = (dz1[i] - dz0[i]) / step[j]
             zp[j] = z[j]

@@ -92,10 +92,10 @@ def structural_pattern(NP: np.ndarray, SP: np.ndarray) -> np.ndarray:
     b = 4 * n
     m = L.n_state(n) + L.N_E
     dep = np.zeros((m, m), dtype=bool)
-    X = lambda i: i  # noqa: E731
-    V = lambda i: n + i  # noqa: E731
-    TH = lambda i: 2 * n + i  # noqa: E731
-    W = lambda i: 3 * n + i  # noqa: E731
+    X = lambda i: i
+    V = lambda i: n + i
+    TH = lambda i: 2 * n + i
+    W = lambda i: 3 * n + i
     motor = SP[L.SP_MOTOR] != 0.0
     bit_model = SP[L.SP_BIT_MODEL]
     ib = n - 1
@@ -229,7 +229,6 @@ class LsodaSolver:
         self.n_mech = L.n_state(n)
         self.m = self.n_mech + L.N_E
         self.perm = permutation(n)
-        self.inverse = np.argsort(self.perm)
         self.pattern = structural_pattern(self.NP, self.SP)
         self.structural_band = band_of(self.pattern, self.perm, self.n_mech)
         self.band_note = ""
@@ -263,8 +262,7 @@ class LsodaSolver:
         z0 = y0[self.perm].copy()
         atol_z = np.full(self.m, float(atol))
         atol_z[self.n_mech:] = energy_atol  # energies are last in z
-        self.nfev = 0  # evaluations made by the numba Jacobian (LSODA counts its own)
-        self.njev = 0
+        self.jac_fev = 0  # rhs evaluations inside the numba Jacobian (LSODA counts its own)
         self.max_step = max_step
         self._z0 = z0
         self._stepper = self._make_stepper(z0, 0.0, atol_z)
@@ -279,7 +277,7 @@ class LsodaSolver:
         `scipy.integrate.LSODA` class would pay the call overhead on every step."""
         jac = self._jac if self.band is not None else None
         solver = ode(self._fun, jac)
-        opts = dict(rtol=self.rtol, atol=atol_z, nsteps=MAX_STEPS_PER_SAMPLE)
+        opts = {"rtol": self.rtol, "atol": atol_z, "nsteps": MAX_STEPS_PER_SAMPLE}
         if math.isfinite(self.max_step):
             opts["max_step"] = self.max_step
         if self.band is not None:
@@ -292,7 +290,6 @@ class LsodaSolver:
     def _fun(self, t, z):
         dz = np.empty(self.m)
         rhs_permuted(t, z, self.perm, self.NP, self.SP, self._y_nat, self._dy_nat, dz)
-        self.nfev += 1
         return dz
 
     def _jac(self, t, z):
@@ -302,8 +299,7 @@ class LsodaSolver:
         rhs_permuted(t, z, self.perm, self.NP, self.SP, self._y_nat, self._dy_nat, dz0)
         jac = np.empty((lband + uband + 1, self.m))
         banded_jacobian(t, z, dz0, self.perm, self.NP, self.SP, lband, uband, self.n_mech, jac)
-        self.njev += 1
-        self.nfev += min(lband + uband + 1, self.n_mech) + 1
+        self.jac_fev += min(lband + uband + 1, self.n_mech) + 1
         return jac
 
     # ---- interface
@@ -383,7 +379,7 @@ class LsodaSolver:
         """LSODA counters: internal steps, rhs evaluations (its own + those of the numba
         Jacobian), Jacobians; the band used and the structural band."""
         iwork = self._stepper._integrator.iwork
-        return {"steps": int(iwork[10]), "nfev": int(iwork[11]) + self.nfev,
+        return {"steps": int(iwork[10]), "nfev": int(iwork[11]) + self.jac_fev,
                 "njev": int(iwork[12]), "method_last": "bdf" if iwork[18] == 2 else "adams",
                 "band": self.band, "structural_band": self.structural_band,
                 "smoothing_speed": self.smoothing_speed}

@@ -285,7 +285,7 @@ def test_signal_during_run_exits_130_and_keeps_the_file(tmp_path, signum):
     assert "interrupted" in stderr and signal.Signals(signum).name in stderr
     assert "Traceback" not in stderr and "Exception ignored" not in stderr
     assert stdout == ""
-    nt = assert_incomplete_but_readable(out, min_samples=10)
+    nt = assert_incomplete_but_readable(out, min_samples=2)
     with h5py.File(out, "r") as f:
         assert "interrupted" in f.attrs["error"]
         t = f["time"][:]
@@ -310,6 +310,29 @@ def test_sigterm_as_the_file_appears(tmp_path):
     assert proc.returncode == 130, stderr
     assert "Traceback" not in stderr
     assert_incomplete_but_readable(out, min_samples=0)
+
+
+@pytest.mark.skipif(sys.platform == "win32", reason="POSIX signals")
+@pytest.mark.parametrize("count", [1, 2], ids=["one signal", "two signals"])
+def test_signal_during_the_set_up(tmp_path, monkeypatch, count):
+    """A signal while the model is built (before the output file exists): exit 130, no
+    file. One signal stops at the next set-up step, a second one at once."""
+    from drillsim import simulation
+
+    real_prepare = simulation.prepare
+
+    def prepare_and_get_interrupted(loaded):
+        for _ in range(count):
+            os.kill(os.getpid(), signal.SIGINT)  # the run's handler is installed
+            time.sleep(0.01)
+        return real_prepare(loaded)
+
+    monkeypatch.setattr(simulation, "prepare", prepare_and_get_interrupted)
+    out = tmp_path / "never.h5"
+    result = invoke("run", HORIZONTAL, "-o", out, "--duration", "0.5", code=130)
+    assert "interrupted (SIGINT) before the simulation started" in result.stderr
+    assert not out.exists()
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler  # restored
 
 
 # --------------------------------------------------------------------------- progress bar

@@ -264,7 +264,12 @@ def test_sample_count_at_the_output_interval(tmp_path, interval):
 
 _RSS_SCRIPT = """
 import resource, sys
+import drillsim.simulation
 from drillsim.cli import app
+# smaller chunks (the default grows them to up to 5000 samples, ~40 MB of buffers,
+# which would blur the comparison); the question is only whether memory follows nt
+assert hasattr(drillsim.simulation, "CHUNK_WALL_TARGET")
+drillsim.simulation.CHUNK_WALL_TARGET = 0.05
 try:
     app(["run", sys.argv[1], "-o", sys.argv[2], "--duration", sys.argv[3], "--quiet"])
 except SystemExit as exc:
@@ -276,9 +281,9 @@ print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)  # KiB on Linux
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="ru_maxrss units")
 def test_memory_does_not_grow_with_duration(tmp_path):
     """A run 10x longer needs no more memory: the samples go to disk in chunks.
-    (200 s of the along-string histories would be about 120 MB in float64.)"""
+    (100 s of the along-string histories would be about 60 MB in float64.)"""
     peaks = {}
-    for duration in (20, 200):
+    for duration in (10, 100):
         out = tmp_path / f"run{duration}.h5"
         proc = subprocess.run([sys.executable, "-c", _RSS_SCRIPT, str(HORIZONTAL), str(out),
                                str(duration)], capture_output=True, text=True, timeout=300,
@@ -287,4 +292,4 @@ def test_memory_does_not_grow_with_duration(tmp_path):
         peaks[duration] = int(proc.stdout.strip().splitlines()[-1]) / 1024  # MiB
         with h5py.File(out, "r") as f:
             assert f["time"].shape[0] == duration * 100 + 1
-    assert peaks[200] - peaks[20] < 30, peaks
+    assert peaks[100] - peaks[10] < 20, peaks

@@ -1,0 +1,109 @@
+#!/usr/bin/env python
+"""Benchmark of `drillsim sweep` on local cores: --workers 2 against --workers 1.
+
+The study is the 6-case agitator sweep of configs/studies/agitator_sweep_demo.yaml
+(frequency x force amplitude on the shipped horizontal well, drilling) with a longer
+simulated duration, so that each case is real work (the demo's 3 s cases take a few
+hundredths of a second each and the time would be all process start-up). Each sweep is a
+whole `drillsim sweep` command from a fresh process into an empty output folder (nothing
+reused); the numba cache is warmed first. The wall times are the median of --repeat
+runs, alternating 1 and 2 workers; the ratio t(2)/t(1) is printed (target <= 0.65 on a
+2-core machine). A rerun of the finished study is timed too (target < 5 s, nothing
+recomputed).
+
+Usage:  python scripts/bench_sweep.py [--duration 30] [--repeat 3] [--json]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+DEMO = ROOT / "configs" / "studies" / "agitator_sweep_demo.yaml"
+PLAN = ROOT / "configs" / "horizontal_well.yaml"
+TARGET = 0.65
+# the sweep command whether or not drillsim.cli registers it already
+CLI = ("from drillsim.cli import app; from drillsim.cli_sweep import register; "
+       "register(app); app()")
+
+
+def sweep(study: Path, out: Path, *args: str) -> float:
+    cmd = [sys.executable, "-c", CLI, "sweep", str(study), "-o", str(out), "--quiet", *args]
+    t0 = time.perf_counter()
+    proc = subprocess.run(cmd, capture_output=True, text=True, check=False)
+    wall = time.perf_counter() - t0
+    if proc.returncode != 0:
+        raise SystemExit(f"{' '.join(cmd)} failed (exit {proc.returncode}):\n{proc.stderr}")
+    return wall
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--duration", type=float, default=30.0,
+                        help="simulated seconds per case (default 30)")
+    parser.add_argument("--repeat", type=int, default=3, help="sweeps per worker count")
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+    args = parser.parse_args()
+
+    demo = yaml.safe_load(DEMO.read_text())
+    grid = dict(demo["grid"])
+    grid["simulation.duration"] = [args.duration]
+    with tempfile.TemporaryDirectory(prefix="drillsim-bench-sweep-") as tmp:
+        tmp = Path(tmp)
+        study = tmp / "agitator_bench.yaml"
+        study.write_text(yaml.safe_dump({"base": str(PLAN), "grid": grid,
+                                         "output": str(tmp / "unused")}, sort_keys=False))
+        # warm the numba cache (a compile would land in the first timed sweep otherwise)
+        subprocess.run([sys.executable, "-m", "drillsim.cli", "run", str(PLAN), "-o",
+                        str(tmp / "warm.h5"), "--duration", "0.05", "--quiet"],
+                       check=False, capture_output=True)
+        times: dict[int, list[float]] = {1: [], 2: []}
+        n = 0
+        for _ in range(args.repeat):
+            for workers in (1, 2):
+                n += 1
+                times[workers].append(sweep(study, tmp / f"out{n}", "--workers", str(workers)))
+        rerun = sweep(study, tmp / f"out{n}", "--workers", "2")
+        from drillsim.sweep import read_summary
+
+        rows = read_summary(tmp / f"out{n}" / "summary.csv")
+    t1 = statistics.median(times[1])
+    t2 = statistics.median(times[2])
+    result = {
+        "cases": len(rows),
+        "duration_per_case_s": args.duration,
+        "cores": os.cpu_count(),
+        "workers_1_s": times[1],
+        "workers_2_s": times[2],
+        "median_workers_1_s": t1,
+        "median_workers_2_s": t2,
+        "ratio": t2 / t1,
+        "target": TARGET,
+        "rerun_s": rerun,
+        "all_ok": all(r["status"] == "ok" for r in rows),
+    }
+    if args.json:
+        print(json.dumps(result, indent=2))
+    else:
+        print(f"{len(rows)} cases of {args.duration:g} s simulated, {os.cpu_count()} cores")
+        print(f"--workers 1: {t1:.2f} s  (runs: {', '.join(f'{t:.2f}' for t in times[1])})")
+        print(f"--workers 2: {t2:.2f} s  (runs: {', '.join(f'{t:.2f}' for t in times[2])})")
+        print(f"ratio {t2 / t1:.3f} (target <= {TARGET}): "
+              f"{'ok' if t2 / t1 <= TARGET else 'ABOVE TARGET'}")
+        print(f"rerun of the finished study: {rerun:.2f} s (target < 5 s)")
+    if not result["all_ok"]:
+        raise SystemExit("some cases failed")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,42 @@
+"""Shared bits of the friction-tuning tests: paths, the CLI runner, the shared Volve data."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+from typer.testing import CliRunner
+
+from drillsim.cli import app
+from drillsim.cli_tune import COMMAND_NAME, register
+
+register(app)  # no-op once cli.py registers the command itself
+
+ROOT = Path(__file__).resolve().parents[2]
+CONFIGS = ROOT / "configs"
+FIELD = ROOT / "fielddata"
+TWIN_PLAN = CONFIGS / "twin_well.yaml"
+TWIN_BROOM = FIELD / "twin_broomstick.csv"
+TWIN_DRILL = FIELD / "twin_drilling_log.csv"
+TRUTH = {"mu_cased": 0.18, "mu_open": 0.28, "block_weight": 300e3, "bit_torque_coefficient": 0.35}
+
+
+def shared_fielddata() -> Path:
+    """`<parent of the repo>/shared/fielddata`, or `$DRILLSIM_SHARED_DIR/fielddata`."""
+    shared = os.environ.get("DRILLSIM_SHARED_DIR")
+    if shared:
+        return Path(shared) / "fielddata"
+    return Path(__file__).resolve().parents[2].parent / "shared" / "fielddata"
+
+
+def invoke(*args, code: int = 0):
+    """Run `drillsim tune-friction ARGS` in-process; check the exit code and that no
+    exception escaped (a traceback)."""
+    result = CliRunner().invoke(app, [COMMAND_NAME] + [str(a) for a in args])
+    assert result.exception is None or isinstance(result.exception, SystemExit), (
+        f"{args}: {type(result.exception).__name__}: {result.exception}\n{result.stderr}")
+    assert result.exit_code == code, (
+        f"{args}: exit {result.exit_code}, expected {code}\nstdout: {result.stdout}\n"
+        f"stderr: {result.stderr}")
+    assert "Traceback" not in result.stderr
+    return result
