@@ -26,9 +26,20 @@ def _bundle(loaded):
 
 
 def validate(loaded) -> dict:
-    """Derived quantities of a plan (PRODUCT.md `drillsim validate`)."""
+    """Derived quantities of a plan (PRODUCT.md `drillsim validate`).
+
+    Builds the dynamic model too, so inputs that validate field by field but cannot run
+    (a motor without flow, an unreachable WOB set point, a top drive without an operating
+    point, an unreadable force table) are reported here as at `run`.
+    """
+    from drillsim.model import build_model
+
     plan = loaded.plan
     trajectory, bundle = _bundle(loaded)
+    try:
+        build_model(plan, trajectory, bundle, base_dir=loaded.base_dir)
+    except ConfigError as exc:
+        raise loaded.annotate(exc) from None
     depth = hole_depth(plan)
     end = trajectory.at(depth)
     limit = step_limit(bundle, plan.rig.hook_mass, plan.rig.drill_line_stiffness,

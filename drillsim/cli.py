@@ -220,7 +220,8 @@ def run(
     elif not quiet:
         _err(f"wrote {result.path} ({result.simulated_time:.2f} s simulated in "
              f"{result.wall_time:.2f} s wall, {result.realtime_factor:.0f}x real time, "
-             f"{result.n_nodes} nodes, dt {result.dt * 1e3:.3f} ms)")
+             f"{result.n_nodes} nodes, "
+             + (f"dt {result.dt * 1e3:.3f} ms)" if result.dt else "LSODA)"))
         typer.echo(_summary_text(data))
 
 

@@ -96,9 +96,14 @@ class _StopSignals:
 def prepare(loaded) -> Model:
     """Trajectory, bundle and kernel arrays of a loaded plan."""
     plan = loaded.plan
-    trajectory = trajectory_from_config(plan.trajectory, loaded.base_dir)
-    bundle = build_bundle(plan, trajectory)
-    return build_model(plan, trajectory, bundle, base_dir=loaded.base_dir)
+    try:
+        trajectory = trajectory_from_config(plan.trajectory, loaded.base_dir)
+        bundle = build_bundle(plan, trajectory)
+        return build_model(plan, trajectory, bundle, base_dir=loaded.base_dir)
+    except ConfigError as exc:
+        raise loaded.annotate(exc) from None
+    except ValueError as exc:
+        raise ConfigError([Problem("", str(exc))], str(loaded.path)) from None
 
 
 def make_solver(model: Model):
@@ -109,7 +114,8 @@ def make_solver(model: Model):
     if integ.method == "lsoda":
         from drillsim.solvers.lsoda import LsodaSolver
 
-        return LsodaSolver(model, interval, rtol=integ.rtol, atol=integ.atol), limit
+        return LsodaSolver(model, interval, rtol=integ.rtol, atol=integ.atol,
+                           smoothing_speed=integ.smoothing_speed), limit
     try:
         dt, every = choose_step(integ.dt, limit, interval, force=integ.force)
     except ValueError as exc:
@@ -169,7 +175,10 @@ def _run(loaded, output: Path, progress, duration, stop: _StopSignals) -> RunRes
     except ValueError as exc:  # as drillsim.api: a plan the builders reject
         raise ConfigError([Problem("", str(exc))], str(loaded.path)) from None
     stop.check()
-    solver, limit = make_solver(model)
+    try:
+        solver, limit = make_solver(model)
+    except ConfigError as exc:
+        raise loaded.annotate(exc) from None
     plan = model.plan
     duration = float(duration if duration is not None else plan.simulation.duration)
     interval = solver.sample_interval
@@ -227,9 +236,17 @@ def _run(loaded, output: Path, progress, duration, stop: _StopSignals) -> RunRes
                 t_fail = float(chunk.time[-1]) if len(chunk.time) else 0.0
                 md = (f" at node {chunk.node} (MD {model.bundle.md_node[chunk.node]:.1f} m)"
                       if chunk.node >= 0 else " in a surface state")
-                status_error = SolverError(
-                    f"the state became non-finite at t = {t_fail:.4f} s{md}; "
-                    f"try a smaller simulation.integrator.dt", time=t_fail, node=chunk.node)
+                reason = getattr(solver, "message", "") or ""
+                if reason:  # LSODA says why it stopped
+                    status_error = SolverError(
+                        f"the LSODA integration failed at t = {t_fail:.4f} s: {reason}; "
+                        f"try looser simulation.integrator.rtol/atol or method: fixed",
+                        time=t_fail, node=chunk.node)
+                else:
+                    status_error = SolverError(
+                        f"the state became non-finite at t = {t_fail:.4f} s{md}; "
+                        f"try a smaller simulation.integrator.dt", time=t_fail,
+                        node=chunk.node)
                 break
             elapsed = _time.perf_counter() - t_chunk
             if elapsed > 0:

@@ -581,7 +581,8 @@ def _worker_init(warm: dict | None) -> None:
     loads from the numba cache) the kernels, once per worker, not per case."""
     for sig in (signal.SIGINT, signal.SIGTERM):
         try:
-            signal.signal(sig, _idle_signal)
+            if signal.getsignal(sig) is not signal.SIG_IGN:  # ignored in the parent: here too
+                signal.signal(sig, _idle_signal)
         except ValueError:
             pass
     import drillsim.simulation  # noqa: F401
@@ -929,6 +930,8 @@ def execute_study(study: Study, workers: int | None = None, scheduler: str | Non
         except KeyboardInterrupt:
             interrupted = True
         ordered = [rows[job.index] for job in jobs]
+        # a case stopped by a signal that reached the workers only counts too
+        interrupted = interrupted or any(r.status == STATUS_INTERRUPTED for r in ordered)
         if interrupted:
             for row in ordered:
                 if row.status == STATUS_INTERRUPTED and row.error == "not run":

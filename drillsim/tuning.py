@@ -824,6 +824,11 @@ class Fitter:
             return self._result(np.zeros(0), v, np.zeros((0, 0)), self.initial_sigma(), r,
                                 pred, True, "nothing to fit", 0, 0.0, t0)
         self._hold_unidentifiable()
+        if obs.n <= len(self.names):
+            raise FieldDataError(
+                f"{obs.n} observation(s) cannot determine {len(self.names)} parameters "
+                f"({', '.join(self.names)}); give more rows or hold parameters (--mu-cased "
+                "same, --block-weight VALUE, --bit-torque-coefficient VALUE)")
         sigma = self.initial_sigma()
         x = self.start()
         nfev = 0

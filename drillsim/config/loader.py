@@ -43,6 +43,15 @@ class LoadedPlan:
             return None
         return resolve_file(name, self.base_dir).resolve()
 
+    def annotate(self, error: ConfigError) -> ConfigError:
+        """The same error with the plan's name and, where missing, each problem's line."""
+        for problem in error.problems:
+            if problem.line is None and problem.path and not problem.path.startswith("-"):
+                found = self.positions.exact(split_path(problem.path))
+                if found:
+                    problem.line, problem.column = found[0], found[1]
+        return ConfigError(error.problems, error.source or str(self.path))
+
     def line_of(self, path: str) -> int | None:
         """Line of a dotted path in the plan file (of its nearest parent when absent)."""
         return self.positions.line_of(path)

@@ -277,6 +277,8 @@ class Integrator(Strict):
     force: bool = Field(False, description="run a dt above the stable limit anyway")
     rtol: Annotated[float, Field(gt=0)] = 1e-6
     atol: Annotated[float, Field(gt=0)] = 1e-8
+    smoothing_speed: _q("speed", Field(gt=0)) | None = Field(
+        None, description="lsoda: tanh friction smoothing speed, m/s; default the stick band")
 
 
 class Output(Strict):

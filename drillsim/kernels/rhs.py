@@ -194,7 +194,7 @@ def quill_rates(t, y, b, SP, tau0, dy):
         # V/f: the supply frequency puts the synchronous speed at the set quill speed
         f_s = SP[SP_TD_POLE_PAIRS] * n_g * SP[SP_OMEGA_SET] * ramp / (2.0 * math.pi)
         t_q, _slope = induction_quill_torque(w, f_s, SP[SP_TD_POLE_PAIRS], SP[SP_TD_TB],
-                                            SP[SP_TD_SLIP_B], SP[SP_TD_FBASE], n_g, t_lim)
+                                             SP[SP_TD_SLIP_B], SP[SP_TD_FBASE], n_g, t_lim)
         dy[b + W_TD] = (t_q - tau0) / SP[SP_J_TD]
         return t_q
     ref = SP[SP_OMEGA_SET] * ramp
@@ -346,7 +346,7 @@ def evaluate(t, y, NP, SP, dy, f, tau, aux, g):
     if motor:
         w_house = y[3 * n + ib]
         dp, t_motor, _dtm = pdm_torque(SP[SP_FLOW], w_bit - w_house, SP[SP_PDM_VR],
-                                      SP[SP_PDM_ETA], SP[SP_PDM_RLEAK], SP[SP_PDM_DPMAX])
+                                       SP[SP_PDM_ETA], SP[SP_PDM_RLEAK], SP[SP_PDM_DPMAX])
         dy[b + TH_ROTOR] = w_bit
         dy[b + W_ROTOR] = (t_motor - tob) / SP[SP_PDM_JR]
     else:
