@@ -3,8 +3,13 @@
 Layout: /time is the time dimension scale, /string/md the node dimension scale; every
 dataset carries `units` and `description`. Root attributes: drillsim_version,
 config_yaml (verbatim), resolved_parameters (JSON, SI), created, complete (set true
-last), integrator settings and the references of the sub-models. The file is flushed
-after every chunk, so a run that dies leaves a readable file with complete = false.
+last), integrator settings and the references of the sub-models.
+
+Crash safety: the file is open only while a chunk is appended (milliseconds every
+~0.25 s of wall time) and closed in between, so a process killed while it computes
+(SIGKILL, power loss) leaves a closed, consistent file holding every chunk written so
+far, with complete = false. SIGINT/SIGTERM are handled by drillsim.simulation, which
+stops between chunks.
 """
 
 from __future__ import annotations
@@ -78,9 +83,9 @@ def check_writable(path: Path, overwrite: bool) -> None:
 
 @dataclass
 class RunWriter:
-    """Appends chunks of samples to an open HDF5 file."""
+    """Appends chunks of samples to an HDF5 file, opening it only for each append."""
 
-    file: h5py.File
+    path: Path
     n_nodes: int
     motor: bool
     agitator: bool
@@ -108,16 +113,16 @@ class RunWriter:
         md.attrs["units"] = "m"
         md.attrs["description"] = "measured depth of each node (bottom of its segment)"
         md.make_scale("md")
-        writer = cls(f, n, motor, agitator)
+        writer = cls(Path(path), n, motor, agitator)
         for name, _, units, desc in writer._scalar_channels() + ENERGY_CHANNELS:
-            writer._create(name, (0,), (None,), (chunk,), units, desc)
-        writer._create("bit/depth", (0,), (None,), (chunk,), "m", "measured depth of the bit")
+            writer._create(f, name, (0,), (None,), (chunk,), units, desc)
+        writer._create(f, "bit/depth", (0,), (None,), (chunk,), "m", "measured depth of the bit")
         for name, _, units, desc in NODE_CHANNELS:
             # along-string histories in float32 (7 digits): half the size, no compression
             # cost in the run loop; the scalar channels stay float64
-            writer._create(name, (0, n), (None, n), (chunk, n), units, desc,
+            writer._create(f, name, (0, n), (None, n), (chunk, n), units, desc,
                            dtype="i1" if name.endswith("stuck") else "f4")
-        f.flush()
+        f.close()
         return writer
 
     def _scalar_channels(self):
@@ -128,14 +133,14 @@ class RunWriter:
             channels += AGITATOR_CHANNELS
         return channels
 
-    def _create(self, name, shape, maxshape, chunks, units, desc, dtype="f8"):
-        ds = self.file.create_dataset(name, shape=shape, maxshape=maxshape, chunks=chunks,
-                                      dtype=dtype)
+    @staticmethod
+    def _create(f, name, shape, maxshape, chunks, units, desc, dtype="f8"):
+        ds = f.create_dataset(name, shape=shape, maxshape=maxshape, chunks=chunks, dtype=dtype)
         ds.attrs["units"] = units
         ds.attrs["description"] = desc
-        ds.dims[0].attach_scale(self.file["time"])
+        ds.dims[0].attach_scale(f["time"])
         if len(shape) == 2:
-            ds.dims[1].attach_scale(self.file["string/md"])
+            ds.dims[1].attach_scale(f["string/md"])
 
     def append(self, time: np.ndarray, out: np.ndarray, onode: np.ndarray,
                energy: np.ndarray, mech: np.ndarray, bit_depth: np.ndarray) -> None:
@@ -145,25 +150,25 @@ class RunWriter:
         start = self.rows
         end = start + m
 
-        def put(name, values):
-            ds = self.file[name]
-            ds.resize(end, axis=0)
-            ds[start:end] = values
+        with h5py.File(self.path, "a") as f:
 
-        put("time", time)
-        for name, ch, _, _ in self._scalar_channels():
-            put(name, out[ch, :m])
-        put("bit/depth", bit_depth[:m])
-        for name, ch, _, _ in NODE_CHANNELS:
-            put(name, onode[ch, :m, :])
-        for name, ch, _, _ in ENERGY_CHANNELS:
-            put(name, mech[:m] if ch is None else energy[:m, ch])
+            def put(name, values):
+                ds = f[name]
+                ds.resize(end, axis=0)
+                ds[start:end] = values
+
+            put("time", time)
+            for name, ch, _, _ in self._scalar_channels():
+                put(name, out[ch, :m])
+            put("bit/depth", bit_depth[:m])
+            for name, ch, _, _ in NODE_CHANNELS:
+                put(name, onode[ch, :m, :])
+            for name, ch, _, _ in ENERGY_CHANNELS:
+                put(name, mech[:m] if ch is None else energy[:m, ch])
         self.rows = end
-        self.file.flush()
 
     def finish(self, complete: bool, attrs: dict) -> None:
-        for key, value in attrs.items():
-            self.file.attrs[key] = value if not isinstance(value, (dict, list)) else json.dumps(value)
-        self.file.attrs["complete"] = bool(complete)
-        self.file.flush()
-        self.file.close()
+        with h5py.File(self.path, "a") as f:
+            for key, value in attrs.items():
+                f.attrs[key] = value if not isinstance(value, (dict, list)) else json.dumps(value)
+            f.attrs["complete"] = bool(complete)
