@@ -206,7 +206,8 @@ def _check_operating_point(plan: WellPlan, bundle: SegmentBundle, SP: np.ndarray
                 f"{need / 1e3:.1f} kN m at the quill, the induction top drive gives at most "
                 f"{have / 1e3:.1f} kN m there (breakdown torque x gear ratio, field weakening "
                 f"above the base frequency, torque limit); raise top_drive.rated_power, "
-                f"breakdown_torque_ratio or gear_ratio, or lower operation.surface_rpm"))
+                f"breakdown_torque_ratio, gear_ratio or torque_limit, or lower "
+                f"operation.surface_rpm"))
     if problems:
         raise ConfigError(problems)
 

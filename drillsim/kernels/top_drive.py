@@ -65,14 +65,16 @@ def induction_quill_torque(w_quill, f_s, pole_pairs, t_b0, slip_b, f_base, n_g, 
 def steady_slip(t_load, t_b, slip_b):
     """Small root of the Kloss equation T_L = 2 T_b/(s/s_b + s_b/s), rad/s (V13).
 
-    s = s_b (T_b/T_L - sqrt((T_b/T_L)^2 - 1)); NaN when T_L >= T_b (no operating point).
+    s = s_b (T_b/T_L - sqrt((T_b/T_L)^2 - 1)) = s_b / (T_b/T_L + sqrt((T_b/T_L)^2 - 1))
+    (the second form keeps its precision at light load); NaN when T_L >= T_b: at the
+    breakdown torque the slope is zero, no stable operating point.
     """
     if t_load <= 0.0:
         return 0.0
     r = t_b / t_load
-    if r < 1.0:
+    if r <= 1.0:
         return math.nan
-    return slip_b * (r - math.sqrt(r * r - 1.0))
+    return slip_b / (r + math.sqrt(r * r - 1.0))
 
 
 @kernel
