@@ -325,8 +325,9 @@ def plot(
 
 def _register_commands() -> None:
     """Commands that live in their own modules."""
-    from drillsim import cli_agitator
+    from drillsim import cli_agitator, cli_tune
 
+    cli_tune.register(app)
     cli_agitator.register(app)
 
 

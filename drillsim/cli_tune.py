@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import List, Optional
 
 import typer
 
@@ -75,13 +74,13 @@ def tune_friction_cmd(
     plan: Path = typer.Argument(..., metavar="WELL.yaml", help="Well plan YAML."),
     field_file: Path = typer.Argument(..., metavar="FIELD.csv",
                                       help="Field data: CSV or LAS (.las)."),
-    column: Optional[List[str]] = typer.Option(
+    column: list[str] | None = typer.Option(
         None, "--column", metavar="CANONICAL=HEADER[:UNIT]",
         help="Map a column to a channel, e.g. --column hookload=HKLD:klbf (repeatable). "
              "Channels: bit_depth, md, hookload, wob, surface_torque, surface_rpm, rop, "
              "pick_up_hookload, slack_off_hookload, rotating_hookload, off_bottom_torque, "
              "bit_diameter, mud_density."),
-    set_: Optional[List[str]] = typer.Option(None, "--set", help=SET_HELP),
+    set_: list[str] | None = typer.Option(None, "--set", help=SET_HELP),
     mu_cased: str = typer.Option("fit", "--mu-cased",
                                  help="'fit', 'same' (one factor for cased and open hole) "
                                       "or a value to hold."),
@@ -96,13 +95,13 @@ def tune_friction_cmd(
         help="A constant surface-torque offset not from wall friction or WOB (mud drag on "
              "the string, stabilisers, bit torque at zero WOB): 'auto' (fitted for drilling "
              "logs, 0 for broomstick data), 'fit', or a value to hold, e.g. '1.5 kN*m'."),
-    depth_range: Optional[str] = typer.Option(None, "--depth-range", metavar="LO:HI",
+    depth_range: str | None = typer.Option(None, "--depth-range", metavar="LO:HI",
                                               help="Fit only rows with bit depth in [LO, HI] m."),
-    validate_range: Optional[str] = typer.Option(
+    validate_range: str | None = typer.Option(
         None, "--validate-range", metavar="LO:HI",
         help="Cross-validation: predict the rows in [LO, HI] m with the fit and report the "
              "RMS error next to the in-sample RMS."),
-    channels: Optional[str] = typer.Option(None, "--channels",
+    channels: str | None = typer.Option(None, "--channels",
                                            help="Comma-separated subset of channels to fit."),
     min_rpm: float = typer.Option(10.0, "--min-rpm",
                                   help="Drilling logs: rows below this surface rpm are not "
@@ -114,18 +113,18 @@ def tune_friction_cmd(
                                   help="Drop values frozen at one bit-identical value for this "
                                        "many consecutive rows (0: keep them)."),
     loss: str = typer.Option("huber", "--loss", help="'huber' (robust) or 'linear'."),
-    sigma: Optional[List[str]] = typer.Option(
+    sigma: list[str] | None = typer.Option(
         None, "--sigma", metavar="CHANNEL=VALUE",
         help="Noise of a channel, e.g. --sigma pick_up_hookload='5 kN' (default: estimated "
              "from the residuals)."),
-    segment_length: Optional[float] = typer.Option(
+    segment_length: float | None = typer.Option(
         None, "--segment-length", help="Segment length of the string model, m "
                                        "(default: the plan's)."),
     confirm: bool = typer.Option(False, "--confirm",
                                  help="Re-run the dynamic model at a few depths with the "
                                       "fitted friction and report the difference."),
     confirm_depths: int = typer.Option(3, "--confirm-depths", help="Depths for --confirm."),
-    plot: Optional[Path] = typer.Option(None, "--plot", metavar="FIG.png",
+    plot: Path | None = typer.Option(None, "--plot", metavar="FIG.png",
                                         help="Write the broomstick / drilling-log figure."),
     as_json: bool = typer.Option(False, "--json", help="Print one JSON object (SI) on stdout."),
 ):
@@ -133,10 +132,11 @@ def tune_friction_cmd(
     weight; bit torque coefficient for drilling logs) to field data with the static
     soft-string model; report the fit, its uncertainty and residuals, and a YAML snippet.
 
-    Tripping data (broomstick): bit_depth_m with pick_up_hookload_kN,
-    slack_off_hookload_kN, rotating_hookload_kN, off_bottom_torque_kNm. Drilling logs:
-    md_m with hookload_kN, wob_kN, surface_torque_kNm, surface_rpm. Other units: _klbf,
-    _lbf, _N, _Nm, _ftlbf, _ft.
+    Tripping data (broomstick): bit_depth_m with pick_up_hookload_kN, slack_off_hookload_kN, rotating_hookload_kN, off_bottom_torque_kNm.
+
+    Drilling logs: md_m with hookload_kN, wob_kN, surface_torque_kNm, surface_rpm.
+
+    Other units: _klbf, _lbf, _N, _Nm, _ftlbf, _ft. Method and results: docs/friction_tuning.md.
 
     Example: drillsim tune-friction configs/twin_well.yaml fielddata/twin_broomstick.csv --plot broomstick.png
     """
@@ -197,7 +197,7 @@ def tune_friction_cmd(
         report["field_data"] = str(data.path)
         report["columns"] = {k: {"header": s.header, "unit": s.unit}
                              for k, s in data.columns.items()}
-    except BaseException as exc:  # noqa: BLE001 - mapped to exit codes
+    except BaseException as exc:
         if isinstance(exc, typer.Exit):
             raise
         _fail(exc)

@@ -454,7 +454,7 @@ def read_las(path: Path | str, columns: list[ColumnMap] | None = None) -> FieldD
         n = arr.size
     lines = np.arange(1, (n or 0) + 1, dtype=np.int64)
     return FieldData(p, "las", headers, {k: v[1] for k, v in found.items()}, values, lines,
-                     notes=[f"LAS rows are numbered from the first line of the ~A section"])
+                     notes=["LAS rows are numbered from the first line of the ~A section"])
 
 
 def _not_number(v) -> bool:

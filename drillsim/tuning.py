@@ -225,7 +225,7 @@ class Observations:
         present = set(self.channel.tolist())
         return [c for c in CHANNELS if c in present]
 
-    def subset(self, mask) -> "Observations":
+    def subset(self, mask) -> Observations:
         mask = np.asarray(mask, dtype=bool)
         return Observations(self.channel[mask], self.value[mask], self.depth[mask],
                             self.wob[mask], self.bit_diameter[mask], self.line[mask],
@@ -1124,7 +1124,7 @@ def plot(outcome: TuneOutcome, path: Path | str, fan=(0.1, 0.2, 0.3, 0.4, 0.5)) 
     fig.suptitle(title, fontsize=10)
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=120)
+    fig.savefig(path, dpi=100)
     plt.close(fig)
     return path
 
@@ -1183,7 +1183,7 @@ def _broom_panel(ax, outcome: TuneOutcome, panel: str, fan) -> None:
     ax.set_ylabel("bit depth, m MD")
     ax.invert_yaxis()
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=7, loc="lower left")
+    ax.legend(fontsize=7, loc="upper right")
 
 
 def _drill_panel(ax, outcome: TuneOutcome, panel: str) -> None:
@@ -1233,8 +1233,8 @@ def confirm(outcome: TuneOutcome, n_depths: int = 3, duration: float = 40.0) -> 
     off bottom at the plan's surface rpm (the median logged rpm for drilling logs, whose
     channels are confirmed off bottom: the bit-rock model is not part of the fit).
     """
-    from drillsim.model import build_model
     from drillsim import layout as L
+    from drillsim.model import build_model
     from drillsim.simulation import make_solver
     from drillsim.torque_drag import torque_drag
 

@@ -17,7 +17,8 @@ depth: it is blank at every third depth, and 3 further cells per hookload channe
 blank (missing readings), which the fit drops and counts.
 
 twin_drilling_log.csv: on-bottom drilling, bit depth 1500-2870 m every 2 m, WOB and rpm
-varying along the section, in field units (klbf, kft lbf, ft/h); a 40 m slide
+varying along the section (WOB logged with 1 % noise, rpm with 0.3 rpm), in field units
+(klbf, kft lbf, ft/h); a 40 m slide
 (surface rpm 0, hookload carrying slack-off drag) that the fit must leave out.
 """
 
@@ -34,10 +35,10 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from drillsim.config.loader import load_plan  # noqa: E402
-from drillsim.torque_drag import torque_drag  # noqa: E402
-from drillsim.trajectory import trajectory_from_config  # noqa: E402
-from drillsim.tuning import bundle_at_depth  # noqa: E402
+from drillsim.config.loader import load_plan
+from drillsim.torque_drag import torque_drag
+from drillsim.trajectory import trajectory_from_config
+from drillsim.tuning import bundle_at_depth
 
 PLAN = ROOT / "configs" / "twin_well.yaml"
 OUT = ROOT / "fielddata"
@@ -107,6 +108,7 @@ def drilling_log(rng) -> str:
     hook = hook * (1.0 + NOISE * rng.standard_normal(n))
     torque = torque * (1.0 + NOISE * rng.standard_normal(n))
     wob_meas = wob * (1.0 + 0.5 * NOISE * rng.standard_normal(n))
+    rpm = np.where(slide, 0.0, rpm + 0.3 * rng.standard_normal(n))  # logged rpm jitters
     head = ["md_m", "hookload_klbf", "wob_klbf", "surface_torque_kftlbf", "surface_rpm",
             "rop_ft_per_h", "bit_diameter_in"]
     text = [[f"{d:.1f}", f"{h / KLBF:.2f}", f"{w / KLBF:.2f}", f"{t / KFTLBF:.3f}",
