@@ -148,7 +148,8 @@ O_MOTOR_DP = 10  # differential pressure, Pa
 O_MOTOR_TORQUE = 11
 O_ROTOR_REL = 12  # rotor speed relative to the housing, rad/s
 O_CONTACT = 13  # 1 when the bit touches the rock
-N_OUT = 14
+O_PENETRATION = 14  # bit position minus the mean rock face, m (~ WOB / k_c in contact)
+N_OUT = 15
 
 # per-node output channels ONODE[k, sample, i]
 ON_AXIAL_FORCE = 0

@@ -32,6 +32,7 @@ SCALAR_CHANNELS = [
     ("bit/angular_velocity", L.O_BIT_OMEGA, "rad/s", "bit rotary speed (rotor with a mud motor)"),
     ("bit/rate_of_penetration", L.O_ROP, "m/s", "rate at which the rock face advances"),
     ("bit/in_contact", L.O_CONTACT, "1", "1 while the bit touches the rock, 0 bouncing/off bottom"),
+    ("bit/penetration", L.O_PENETRATION, "m", "bit position minus the mean rock face (on bottom: about WOB / contact stiffness)"),
     ("surface/hookload", L.O_HOOKLOAD, "N", "hookload as measured: drill-line force - hook weight + rig.block_weight"),
     ("surface/torque", L.O_SURF_TORQUE, "N m", "torque transmitted by the quill into the string"),
     ("surface/top_drive_angular_velocity", L.O_TD_OMEGA, "rad/s", "quill rotary speed"),

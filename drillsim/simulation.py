@@ -210,7 +210,12 @@ def _run(loaded, output: Path, progress, duration, stop: _StopSignals) -> RunRes
     bit_md0 = model.bundle.bit_depth
     x_bit0 = model.y0[model.n - 1]
 
+    on_bottom = model.bit_model != "off_bottom"
+    deepest = [-np.inf]  # largest penetration of the bit into the rock face, m
+
     def write(chunk: Chunk) -> None:
+        if on_bottom and len(chunk.time):
+            deepest[0] = max(deepest[0], float(np.max(chunk.out[L.O_PENETRATION])))
         bit_depth = bit_md0 + (chunk.out[L.O_BIT_POS] - x_bit0)
         writer.append(chunk.time, chunk.out, chunk.onode, chunk.energy, chunk.energy[:, -1],
                       bit_depth)
@@ -271,7 +276,7 @@ def _run(loaded, output: Path, progress, duration, stop: _StopSignals) -> RunRes
         "simulated_time_s": done * interval,
         "realtime_factor": (done * interval / wall) if wall > 0 else 0.0,
         "energy_audit": json.dumps(audit),
-        "warnings": json.dumps(_warnings(audit)),
+        "warnings": json.dumps(_warnings(audit, deepest[0], _penetration_limit(model))),
     }
     if status_error is not None:
         attrs["error"] = str(status_error)
@@ -290,9 +295,23 @@ def _run(loaded, output: Path, progress, duration, stop: _StopSignals) -> RunRes
 ENERGY_TOLERANCE = 0.005  # relative residual of the energy audit (MODEL.md V14)
 
 
-def _warnings(audit: dict) -> list[str]:
+PENETRATION_LIMIT = 0.01  # m: a bit 1 cm "inside" the rock face has passed through it
+
+
+def _penetration_limit(model: Model) -> float:
+    """Largest believable bit penetration into the mean rock face, m (the default contact
+    spring carries 60 kN at 0.6 mm)."""
+    return PENETRATION_LIMIT
+
+
+def _warnings(audit: dict, penetration: float = -np.inf, limit: float = np.inf) -> list[str]:
+    """Physical sanity guards: a run that breaks one warns in the summary and the file."""
     out = []
     if audit["relative_residual"] > ENERGY_TOLERANCE:
         out.append(f"energy residual {audit['relative_residual']:.2%} of the input work exceeds "
                    f"{ENERGY_TOLERANCE:.1%}: the step may be too large")
+    if penetration > limit:
+        out.append(f"the bit went {penetration * 1e3:.1f} mm into the rock face (more than "
+                   f"{limit * 1e3:.1f} mm): the contact is too soft for the load or the step "
+                   f"too large; check bit_rock.contact_stiffness and the time step")
     return out

@@ -67,6 +67,7 @@ from drillsim.layout import (
     O_BIT_POS,
     O_BLOCK_POS,
     O_CONTACT,
+    O_PENETRATION,
     O_HOOKLOAD,
     O_MOTOR_DP,
     O_MOTOR_TORQUE,
@@ -509,6 +510,7 @@ def record(y, fs, NP, SP, f, tau, aux, out, onode, s):
     out[O_MOTOR_TORQUE, s] = aux[A_TM]
     out[O_ROTOR_REL, s] = (y[b + W_ROTOR] - y[4 * n - 1]) if motor else 0.0
     out[O_CONTACT, s] = aux[A_CONTACT]
+    out[O_PENETRATION, s] = y[n - 1] - y[b + X_ROCK]
     nf_avg = SP[SP_NF_AVG]
     coupling = SP[SP_COUPLING]
     delta0 = SP[SP_DELTA0]
