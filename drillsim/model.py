@@ -186,6 +186,11 @@ def _check_operating_point(plan: WellPlan, bundle: SegmentBundle, SP: np.ndarray
             f"{op.wob_setpoint / 1e3:.1f} kN is not below the string's buoyed hanging weight "
             f"{hanging / 1e3:.1f} kN (the off-bottom hookload without the block); "
             f"lower the set point"))
+    if op.mode == "sliding" and not motor:
+        problems.append(Problem(
+            "operation.mode",
+            "sliding locks the top drive, so only a mud motor can turn the bit: add a "
+            "mud_motor above the bit, or drill with mode: drilling"))
     if on_bottom and motor and op.flow_rate <= 0:
         problems.append(Problem(
             "operation.flow_rate",

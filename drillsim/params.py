@@ -154,7 +154,6 @@ def build_bundle(plan: WellPlan, trajectory: Trajectory, depth: float | None = N
         # J = m r^2 / 2 of a disc of the bit radius
         extra_inertia = 0.5 * extra_mass * (bit.od / 2) ** 2
 
-    n = len(rows)
     md_top = np.array([r[1] for r in rows])
     md_bottom = np.array([r[2] for r in rows])
     stiff_len = np.array([r[3] for r in rows])

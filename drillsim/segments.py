@@ -53,7 +53,7 @@ class SegmentBundle:
     k_axial: np.ndarray  # N/m, spring of segment i (node i-1 to node i)
     k_torsion: np.ndarray  # N m/rad
     weight_air: np.ndarray  # N, W_air = m'_steel g L
-    weight_buoyed: np.ndarray  # N, W_b = (w_air + g(rho_i A_i - rho_o A_o)) L
+    weight_buoyed: np.ndarray  # N, W_b = W_air (1 - rho_f / rho_s), the buoyancy-factor form
     component_index: np.ndarray  # int, index of the component in plan.string
     component_types: list[str] = field(default_factory=list)  # type of each component
     # scalars

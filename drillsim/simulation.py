@@ -117,7 +117,9 @@ def make_solver(model: Model):
         return LsodaSolver(model, interval, rtol=integ.rtol, atol=integ.atol,
                            smoothing_speed=integ.smoothing_speed), limit
     try:
-        dt, every = choose_step(integ.dt, limit, interval, force=integ.force)
+        agitator_hz = float(model.SP[L.SP_AG_FREQ]) if model.agitator_node >= 0 else 0.0
+        dt, every = choose_step(integ.dt, limit, interval, force=integ.force,
+                                agitator_frequency=agitator_hz)
     except ValueError as exc:
         raise ConfigError([Problem("simulation.integrator.dt", str(exc))]) from None
     return FixedStepSolver(model, dt, every), limit

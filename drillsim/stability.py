@@ -51,9 +51,14 @@ def model_step_limit(model) -> StepLimit:
                       plan.simulation.material_damping_ratio)
 
 
+STEPS_PER_AGITATOR_PERIOD = 40  # accuracy: the default dt resolves the agitator sine
+
+
 def choose_step(requested: float | None, limit: StepLimit, output_interval: float,
-                force: bool = False) -> tuple[float, int]:
+                force: bool = False, agitator_frequency: float = 0.0) -> tuple[float, int]:
     """(dt, steps per output sample): dt divides the output interval exactly.
+
+    The default is SAFETY x the stability limit, and at most 1/40 of the agitator period.
 
     Raises ValueError when `requested` exceeds the stable limit and force is False.
     """
@@ -66,5 +71,7 @@ def choose_step(requested: float | None, limit: StepLimit, output_interval: floa
             f"or set simulation.integrator.force: true"
         )
     target = requested if requested is not None else limit.default_dt
+    if requested is None and agitator_frequency > 0:
+        target = min(target, 1.0 / (STEPS_PER_AGITATOR_PERIOD * agitator_frequency))
     every = max(1, int(math.ceil(output_interval / target - 1e-9)))
     return output_interval / every, every

@@ -40,6 +40,7 @@ import re
 import signal
 import sys
 import tempfile
+import time
 import uuid
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -567,7 +568,8 @@ def finished_metrics(path: Path, digest: str) -> dict | None:
 
 
 class _WorkerState:
-    stop = False
+    stop = False  # a signal arrived: start no more cases
+    warm = False  # the kernels are compiled (loaded) in this process
 
 
 def _idle_signal(signum, frame):
@@ -588,11 +590,13 @@ def _worker_init(warm: dict | None) -> None:
     import drillsim.simulation  # noqa: F401
     import drillsim.summary  # noqa: F401
 
-    if warm is not None:
+    if warm is not None and not _WorkerState.warm:
         _warm_up(warm)
 
 
 def _warm_up(spec: dict) -> None:
+    """Compile (or load from the numba cache) the kernels with a run of two samples of
+    the case's plan. A plan that fails here fails in its case, with its message."""
     from drillsim import simulation
     from drillsim.config.loader import load_plan_text
 
@@ -604,9 +608,11 @@ def _warm_up(spec: dict) -> None:
                                 spec["overrides"] + [f"simulation.duration={short!r}"])
         with tempfile.TemporaryDirectory(prefix="drillsim-warm-") as tmp:
             simulation.run(loaded, Path(tmp) / "warm.h5", overwrite=True)
-    except BaseException:  # noqa: BLE001 - the case itself will report any problem
-        if _WorkerState.stop:
-            return
+        _WorkerState.warm = True
+    except SimulationInterrupted:
+        _WorkerState.stop = True
+    except Exception:  # noqa: BLE001 - the case itself will report any problem
+        pass
 
 
 def run_case(spec: dict) -> dict:
@@ -663,7 +669,8 @@ def _apply(row: CaseRow, result: dict) -> None:
 
 def _pool_context():
     # fork on Linux: the workers inherit the imported modules; elsewhere spawn
-    if sys.platform.startswith("linux") and "fork" in mp.get_all_start_methods():
+    if (sys.platform.startswith("linux") and "fork" in mp.get_all_start_methods()
+            and not os.environ.get("DRILLSIM_SWEEP_SPAWN")):
         return mp.get_context("fork")
     return mp.get_context("spawn")
 
@@ -695,6 +702,12 @@ def _run_local(jobs: list[_Job], rows: dict[int, CaseRow], workers: int,
     import drillsim.summary  # noqa: F401
 
     ctx = _pool_context()
+    _WorkerState.stop = False
+    if ctx.get_start_method() == "fork":
+        # compile once here: the forked workers inherit the compiled kernels
+        _warm_up(jobs[0].spec)
+        if _WorkerState.stop:
+            raise KeyboardInterrupt
     queue = list(jobs)
     serial = False
     while queue:
@@ -734,19 +747,30 @@ def _run_local(jobs: list[_Job], rows: dict[int, CaseRow], workers: int,
 def _interrupt_pool(executor, futures, rows, done) -> None:
     """Stop a pool: running cases stop between chunks (their files are kept, marked
     incomplete), queued ones do not start; every finished case is kept."""
+    for fut in futures:
+        fut.cancel()  # those not yet handed to a worker
     _signal_workers(executor)
     executor.shutdown(wait=False, cancel_futures=True)
-    pending = [f for f in futures if not f.done()]
+    # poll: as_completed is not told of a cancellation until the executor gets to it
+    pending = [f for f in futures if not f.cancelled()]
+    deadline = time.monotonic() + 60
     try:
-        for fut in cf.as_completed(pending, timeout=60):
-            try:
-                result = fut.result()
-            except Exception:  # noqa: BLE001 - cancelled or broken
-                continue
-            job = futures[fut]
-            _apply(rows[job.index], result)
-            done(rows[job.index])
-    except (KeyboardInterrupt, cf.TimeoutError):
+        while pending and time.monotonic() < deadline:
+            for fut in [f for f in pending if f.done()]:
+                pending.remove(fut)
+                if fut.cancelled():
+                    continue
+                try:
+                    result = fut.result()
+                except Exception:  # noqa: BLE001 - broken pool
+                    continue
+                job = futures[fut]
+                _apply(rows[job.index], result)
+                done(rows[job.index])
+            time.sleep(0.02)
+    except KeyboardInterrupt:
+        pass
+    if pending:
         _terminate_workers(executor)
 
 

@@ -449,7 +449,9 @@ class _Checker:
         items = self.data.get("string")
         if not isinstance(items, list) or not items:
             return
-        types = [item.get("type") if isinstance(item, dict) else None for item in items]
+        # a type that is not text (a list, a mapping) is unknown here; pydantic reports it
+        types = [item.get("type") if isinstance(item, dict)
+                 and isinstance(item.get("type"), str) else None for item in items]
         n = len(items)
         bits = [i for i, t in enumerate(types) if t == "bit"]
         if not bits:

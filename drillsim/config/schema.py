@@ -238,7 +238,8 @@ class TopDrive(Strict):
     ki: Annotated[float, Field(ge=0)] = Field(1.0e4, description="pi: N m/rad")
     torque_lag: PositiveTime = Field(0.02, description="drive torque response, s")
     soft_torque_impedance: _q("torsional_impedance", Field(gt=0)) | None = Field(
-        None, description="N m s/rad; default: the top pipe's sqrt(G rho) I_p")
+        None, description="N m s/rad; default sqrt(k_t L J / L) of the top segment: "
+        "sqrt(G rho) I_p times the tool-joint factor sqrt(m' / (rho A))")
     soft_torque_filter: PositiveTime = Field(2.0, description="low-pass time constant, s")
     soft_torque_max_cut: Annotated[float, Field(gt=0, le=1)] = Field(
         0.5, description="largest speed reduction, fraction of the set speed")

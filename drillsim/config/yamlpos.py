@@ -149,7 +149,22 @@ def parse_yaml(
     column. `line_offset` is added to every line: the line of the text's first line in
     an enclosing file, less one (a plan embedded in a study file as a block scalar).
     """
-    loader = yaml.SafeLoader(text)
+    try:
+        # the reader checks the characters at once: a control character raises here
+        loader = yaml.SafeLoader(text)
+    except yaml.YAMLError as exc:
+        problem = yaml_error_problem(exc)
+        position, character = getattr(exc, "position", None), getattr(exc, "character", None)
+        if isinstance(position, int) and isinstance(character, int):  # a ReaderError
+            start = text.rfind("\n", 0, position) + 1
+            problem = Problem(
+                path="",
+                message=f"YAML syntax error: character #x{character:04x} is not allowed "
+                "in a YAML file (control characters must be removed)",
+                line=text.count("\n", 0, position) + 1 + line_offset,
+                column=position - start + 1,
+            )
+        raise ConfigError([problem], source) from None
     try:
         try:
             node = loader.get_single_node()

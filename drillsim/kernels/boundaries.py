@@ -64,10 +64,25 @@ def agitator_force_at(t, SP):
 
 @kernel
 def autodriller_feed(wob_error, integral, kp, ki, feed_max):
-    """Block feed speed (m/s, downhole +) from a PI loop on the surface-WOB error (N)."""
+    """Block feed speed (m/s, downhole +) from a PI loop on the surface-WOB error (N).
+
+    v = K_p e + K_i int(e), limited to +-feed_max (the drawworks' feed-rate limit).
+    """
     v = kp * wob_error + ki * integral
     if v > feed_max:
         v = feed_max
     elif v < -feed_max:
         v = -feed_max
     return v
+
+
+@kernel
+def autodriller_integrates(wob_error, integral, kp, ki, feed_max):
+    """Anti-windup: the integral only runs while the feed is inside its limits, or when
+    the error drives it back inside."""
+    v = kp * wob_error + ki * integral
+    if v >= feed_max and wob_error > 0.0:
+        return False
+    if v <= -feed_max and wob_error < 0.0:
+        return False
+    return True

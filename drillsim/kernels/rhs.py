@@ -37,8 +37,8 @@ import math
 
 import numpy as np
 
-from drillsim.kernels.bit_rock import linear_rop, yigit_contact
-from drillsim.kernels.boundaries import agitator_force_at, smooth_ramp
+from drillsim.kernels.bit_rock import detournay_contact, linear_rop, yigit_contact
+from drillsim.kernels.boundaries import agitator_force_at, autodriller_integrates, smooth_ramp
 from drillsim.kernels.friction import G_AX, G_TAN, MODE_AX, MODE_TAN, N_FRICTION_STATES, SLIP
 from drillsim.kernels.jit import kernel
 from drillsim.kernels.mud_motor import pdm_torque
@@ -61,6 +61,17 @@ from drillsim.kernels.step import (
 )
 from drillsim.kernels.top_drive import induction_quill_torque, speed_loop_torque
 from drillsim.layout import (
+    SP_KP_AD,
+    SP_KI_AD,
+    SP_FEED_MAX,
+    SP_DT_A,
+    SP_DT_ELL,
+    SP_DT_EPS,
+    SP_DT_GAMMA,
+    SP_DT_MU,
+    SP_DT_OMEGA_S,
+    SP_DT_SIGMA,
+    SP_DT_ZETA,
     E_AGITATOR,
     E_BIT,
     E_BLOCK,
@@ -324,7 +335,16 @@ def evaluate(t, y, NP, SP, dy, f, tau, aux, g):
     contact = 0.0
     rop = 0.0
     bit_model = SP[SP_BIT_MODEL]
-    if bit_model != 0.0:
+    if bit_model == 3.0:
+        # depth-of-cut law: the contact damper sees the face advancing at the ROP the law
+        # gives, so WOB and ROP are solved together by fixed-point iteration (the loop
+        # gain c_c dROP/dWOB is ~0.05: four passes converge to ~1e-5)
+        for _ in range(4):
+            wob, tob, _slope, contact, rop = detournay_contact(
+                x_bit, v_bit, th_bit, w_bit, y[b + X_ROCK], rop, SP[SP_KC], SP[SP_CC],
+                SP[SP_DT_A], SP[SP_DT_EPS], SP[SP_DT_ZETA], SP[SP_DT_SIGMA], SP[SP_DT_ELL],
+                SP[SP_DT_MU], SP[SP_DT_GAMMA], SP[SP_DT_OMEGA_S])
+    elif bit_model != 0.0:
         cutting = 1.0 if bit_model == 1.0 else 0.0
         # contact force with the rock face at rest (ROP = 0) ...
         wob, tob, _slope, contact = yigit_contact(
@@ -404,7 +424,9 @@ def evaluate(t, y, NP, SP, dy, f, tau, aux, g):
     dy[b + TH_TD] = w_td
     dy[b + X_BLOCK] = v_blk
     if SP[SP_BLOCK_MODE] == 2.0:
-        dy[b + FEED_INT] = SP[SP_WOB_SET] - (SP[SP_HL_ZERO] - hookload)
+        error = SP[SP_WOB_SET] - (SP[SP_HL_ZERO] - hookload)
+        dy[b + FEED_INT] = error if autodriller_integrates(
+            error, y[b + FEED_INT], SP[SP_KP_AD], SP[SP_KI_AD], SP[SP_FEED_MAX]) else 0.0
     else:
         dy[b + FEED_INT] = 0.0
     dy[b + X_ROCK] = rop

@@ -24,7 +24,12 @@ import numpy as np
 from drillsim.kernels.jit import kernel
 
 from drillsim.kernels.bit_rock import detournay_contact, linear_rop, yigit_contact
-from drillsim.kernels.boundaries import agitator_force_at, autodriller_feed, smooth_ramp
+from drillsim.kernels.boundaries import (
+    agitator_force_at,
+    autodriller_feed,
+    autodriller_integrates,
+    smooth_ramp,
+)
 from drillsim.kernels.friction import (
     MODE_AX,
     MODE_TAN,
@@ -476,7 +481,10 @@ def step(y, fs, NP, SP, E, t, h, f, tau, v_old, w_old, aux):
     y[b + W_TD] = w_td_new
     y[b + X_BLOCK] = x_blk + h * v_blk
     if SP[SP_BLOCK_MODE] == 2.0:
-        y[b + FEED_INT] += h * (SP[SP_WOB_SET] - (SP[SP_HL_ZERO] - hookload))
+        error = SP[SP_WOB_SET] - (SP[SP_HL_ZERO] - hookload)
+        if autodriller_integrates(error, y[b + FEED_INT], SP[SP_KP_AD], SP[SP_KI_AD],
+                                  SP[SP_FEED_MAX]):
+            y[b + FEED_INT] += h * error
     y[b + X_ROCK] += h * rop
 
     aux[A_WOB] = wob
@@ -598,7 +606,8 @@ def advance(y, fs, NP, SP, E, t0, h, n_samples, every, out, onode, aux, energy):
         for _ in range(every):
             step(y, fs, NP, SP, E, t0 + k * h, h, f, tau, v_old, w_old, aux)
             k += 1
-        # spring forces at the sampled state for the along-string output
+        # the agitator force at the sample time; spring forces at the sampled state
+        aux[A_AG] = agitator_force_at(t0 + k * h, SP)
         _spring_forces(y, NP, SP, f, tau, aux)
         record(y, fs, NP, SP, f, tau, aux, out, onode, s)
         for k_e in range(E.shape[0]):

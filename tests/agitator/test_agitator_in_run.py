@@ -1,0 +1,86 @@
+"""The agitator inside a simulation (MODEL.md 7.1): flow laws, direct overrides, and the
+replay of a measured force-time table (issue 8)."""
+
+import math
+from pathlib import Path
+
+import h5py
+import numpy as np
+import pytest
+
+from drillsim import simulation
+from drillsim.config.loader import load_plan
+from drillsim.summary import summarize
+
+PLAN = Path(__file__).resolve().parents[2] / "configs" / "horizontal_well.yaml"
+SLIDING = ["operation.mode=sliding", "operation.wob_setpoint=60 kN", "simulation.duration=20"]
+
+
+def _run(tmp_path, name, overrides):
+    out = tmp_path / f"{name}.h5"
+    simulation.run(load_plan(PLAN, overrides), out, overwrite=True)
+    return out
+
+
+def _sine_table(path: Path, frequency: float, amplitude: float, points: int = 201) -> Path:
+    t = np.linspace(0.0, 1.0 / frequency, points)
+    rows = ["time_s,force_kN"] + [f"{ti:.12f},{amplitude * math.sin(2 * math.pi * frequency * ti) / 1e3:.12f}"
+                                  for ti in t]
+    path.write_text("\n".join(rows) + "\n")
+    return path
+
+
+def test_replayed_sine_table_matches_the_builtin_sine(tmp_path):
+    # one period of 40 kN at 5 Hz sampled at 200 intervals: linear interpolation between
+    # samples differs from the sine by at most 40 kN (pi/200)^2/8 = 12 N, so the run
+    # summaries must agree to well under the 1 % the issue asks for
+    builtin = _run(tmp_path, "sine", SLIDING + ["string.agitator.frequency=5",
+                                                "string.agitator.force_amplitude=40 kN"])
+    table = _sine_table(tmp_path / "sine.csv", 5.0, 40e3)
+    replay = _run(tmp_path, "table", SLIDING + [f"string.agitator.force_table={table}"])
+    a, b = summarize(builtin), summarize(replay)
+    for key in ("wob_mean", "surface_wob_mean", "rop_mean", "hookload_mean", "bit_rpm_mean"):
+        assert b[key] == pytest.approx(a[key], rel=0.01, abs=1e-9), key
+    with h5py.File(builtin) as fa, h5py.File(replay) as fb:
+        fa_force = fa["agitator/force"][:]
+        fb_force = fb["agitator/force"][:]
+    assert np.max(np.abs(fa_force - fb_force)) < 40.0  # N, interpolation + rounding
+
+
+def test_table_is_repeated_periodically(tmp_path):
+    table = _sine_table(tmp_path / "sine.csv", 2.0, 10e3)
+    out = _run(tmp_path, "periodic", ["simulation.duration=3", "operation.ramp_time=0",
+                                      f"string.agitator.force_table={table}"])
+    with h5py.File(out) as f:
+        t = f["time"][:]
+        force = f["agitator/force"][:]
+    expected = 10e3 * np.sin(2 * math.pi * 2.0 * t)
+    assert np.max(np.abs(force - expected)) < 10e3 * (math.pi / 200) ** 2  # interpolation
+
+
+def test_flow_laws_and_direct_override(tmp_path):
+    # f = c_f Q, F_a = c_F Q^2 at 400 gpm with the defaults 508 Hz/(m3/s), 4e7 N/(m3/s)^2
+    q = 400 * 3.785411784e-3 / 60
+    out = _run(tmp_path, "flow", ["simulation.duration=2", "operation.ramp_time=0"])
+    with h5py.File(out) as f:
+        t = f["time"][:]
+        force = f["agitator/force"][:]
+    spectrum = np.abs(np.fft.rfft(force - force.mean()))
+    freq = np.fft.rfftfreq(force.size, t[1] - t[0])
+    assert freq[np.argmax(spectrum)] == pytest.approx(508 * q, abs=0.5)  # 1/T resolution
+    assert np.max(np.abs(force)) == pytest.approx(4.0e7 * q**2, rel=0.02)
+    # a direct amplitude of 0 switches the tool off whatever the flow law says
+    off = _run(tmp_path, "off", ["simulation.duration=1", "string.agitator.force_amplitude=0"])
+    with h5py.File(off) as f:
+        assert np.max(np.abs(f["agitator/force"][:])) == 0.0
+
+
+def test_bad_force_table_is_an_input_error(tmp_path):
+    from drillsim.errors import ConfigError
+
+    bad = tmp_path / "bad.csv"
+    bad.write_text("time,force\n0,1\n")
+    with pytest.raises(ConfigError) as info:
+        simulation.run(load_plan(PLAN, [f"string.agitator.force_table={bad}"]),
+                       tmp_path / "x.h5", overwrite=True)
+    assert "time_s" in str(info.value)
