@@ -8,6 +8,7 @@ import json
 import math
 import os
 import sys
+from contextlib import contextmanager
 from pathlib import Path
 from typing import List, Optional
 
@@ -48,6 +49,17 @@ def _fail(exc: BaseException) -> None:
     _err(f"drillsim: internal error: {type(exc).__name__}: {exc}\n"
          "(set DRILLSIM_DEBUG=1 for the traceback, and please report it)")
     raise typer.Exit(1)
+
+
+@contextmanager
+def exit_codes():
+    """Turn any exception of the body into a message on stderr and its exit code."""
+    try:
+        yield
+    except typer.Exit:
+        raise
+    except BaseException as exc:  # noqa: BLE001 - every failure maps to an exit code
+        _fail(exc)
 
 
 def _json_default(value):
@@ -97,14 +109,10 @@ def validate(
 
     Example: drillsim validate configs/horizontal_well.yaml --json
     """
-    try:
+    with exit_codes():
         from drillsim import api
 
         data = api.validate(_load(plan, set_))
-    except BaseException as exc:  # noqa: BLE001 - mapped to exit codes
-        if isinstance(exc, typer.Exit):
-            raise
-        _fail(exc)
     if as_json:
         _print_json(data)
         return
@@ -141,7 +149,7 @@ def torque_drag_cmd(
 
     Example: drillsim torque-drag configs/horizontal_well.yaml --set wellbore.1.friction.kinetic=0.3
     """
-    try:
+    with exit_codes():
         from drillsim import api
         from drillsim.errors import ConfigError, Problem
         from drillsim.units import UnitParseError, to_plan_unit
@@ -152,10 +160,6 @@ def torque_drag_cmd(
         except UnitParseError as exc:
             raise ConfigError([Problem("--wob/--tob", str(exc))]) from None
         data = api.torque_and_drag(_load(plan, set_), wob=wob_n, tob=tob_nm)
-    except BaseException as exc:  # noqa: BLE001
-        if isinstance(exc, typer.Exit):
-            raise
-        _fail(exc)
     if as_json:
         _print_json(data)
         return
@@ -184,32 +188,29 @@ def run(
     """
     previous_sigterm = _sigterm_as_interrupt()
     try:
-        from drillsim import simulation
-        from drillsim.summary import summarize
+        with exit_codes():
+            from drillsim import simulation
+            from drillsim.summary import summarize
 
-        overrides = list(set_ or [])
-        if duration is not None:
-            overrides.append(f"simulation.duration={duration}")
-        loaded = _load(plan, overrides)
-        out = output if output is not None else Path(f"{plan.stem}.h5")
-        show = not quiet and not as_json and sys.stderr.isatty()
-        if show:
-            from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+            overrides = list(set_ or [])
+            if duration is not None:
+                overrides.append(f"simulation.duration={duration}")
+            loaded = _load(plan, overrides)
+            out = output if output is not None else Path(f"{plan.stem}.h5")
+            show = not quiet and not as_json and sys.stderr.isatty()
+            if show:
+                from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
-            with Progress(TextColumn("simulating"), BarColumn(),
-                          TextColumn("{task.completed:.1f}/{task.total:.1f} s"),
-                          TimeRemainingColumn(), transient=True,
-                          console=_stderr_console()) as bar:
-                task = bar.add_task("run", total=loaded.plan.simulation.duration)
-                result = simulation.run(loaded, out, overwrite=overwrite,
-                                        progress=lambda t, T: bar.update(task, completed=t))
-        else:
-            result = simulation.run(loaded, out, overwrite=overwrite)
-        data = summarize(result.path)
-    except BaseException as exc:  # noqa: BLE001
-        if isinstance(exc, typer.Exit):
-            raise
-        _fail(exc)
+                with Progress(TextColumn("simulating"), BarColumn(),
+                              TextColumn("{task.completed:.1f}/{task.total:.1f} s"),
+                              TimeRemainingColumn(), transient=True,
+                              console=_stderr_console()) as bar:
+                    task = bar.add_task("run", total=loaded.plan.simulation.duration)
+                    result = simulation.run(loaded, out, overwrite=overwrite,
+                                            progress=lambda t, T: bar.update(task, completed=t))
+            else:
+                result = simulation.run(loaded, out, overwrite=overwrite)
+            data = summarize(result.path)
     finally:
         _restore_sigterm(previous_sigterm)
     data["output"] = str(result.path)
@@ -286,14 +287,10 @@ def summary(
 
     Example: drillsim summary run.h5 --from 10 --json
     """
-    try:
+    with exit_codes():
         from drillsim.summary import summarize
 
         data = summarize(run_file, start)
-    except BaseException as exc:  # noqa: BLE001
-        if isinstance(exc, typer.Exit):
-            raise
-        _fail(exc)
     if as_json:
         _print_json(data)
     else:
@@ -312,14 +309,10 @@ def plot(
 
     Example: drillsim plot run.h5 -o run.png
     """
-    try:
+    with exit_codes():
         from drillsim.plot import plot_run
 
         out = plot_run(run_file, output if output is not None else run_file.with_suffix(".png"))
-    except BaseException as exc:  # noqa: BLE001
-        if isinstance(exc, typer.Exit):
-            raise
-        _fail(exc)
     _err(f"wrote {out}")
 
 
