@@ -59,19 +59,14 @@ from drillsim.kernels.step import (
     record,
     top_drive_speed,
 )
-from drillsim.kernels.top_drive import induction_quill_torque, speed_loop_torque
+from drillsim.kernels.top_drive import (
+    drive_torque_ceiling,
+    induction_quill_torque,
+    soft_torque_cut,
+    speed_loop_torque,
+    vf_supply_frequency,
+)
 from drillsim.layout import (
-    SP_KP_AD,
-    SP_KI_AD,
-    SP_FEED_MAX,
-    SP_DT_A,
-    SP_DT_ELL,
-    SP_DT_EPS,
-    SP_DT_GAMMA,
-    SP_DT_MU,
-    SP_DT_OMEGA_S,
-    SP_DT_SIGMA,
-    SP_DT_ZETA,
     E_AGITATOR,
     E_BIT,
     E_BLOCK,
@@ -110,12 +105,23 @@ from drillsim.layout import (
     SP_C_DL,
     SP_CC,
     SP_COUPLING,
+    SP_DT_A,
+    SP_DT_ELL,
+    SP_DT_EPS,
+    SP_DT_GAMMA,
+    SP_DT_MU,
+    SP_DT_OMEGA_S,
+    SP_DT_SIGMA,
+    SP_DT_ZETA,
+    SP_FEED_MAX,
     SP_FLOW,
     SP_GRAV,
     SP_HL_ZERO,
     SP_J_TD,
     SP_K_DL,
     SP_KC,
+    SP_KI_AD,
+    SP_KP_AD,
     SP_KR,
     SP_M_HOOK,
     SP_MOTOR,
@@ -203,7 +209,7 @@ def quill_rates(t, y, b, SP, tau0, dy):
     dy[b + TD_TLP] = 0.0
     if control == 0.0:
         # V/f: the supply frequency puts the synchronous speed at the set quill speed
-        f_s = SP[SP_TD_POLE_PAIRS] * n_g * SP[SP_OMEGA_SET] * ramp / (2.0 * math.pi)
+        f_s = vf_supply_frequency(SP[SP_OMEGA_SET] * ramp, SP[SP_TD_POLE_PAIRS], n_g)
         t_q, _slope = induction_quill_torque(w, f_s, SP[SP_TD_POLE_PAIRS], SP[SP_TD_TB],
                                              SP[SP_TD_SLIP_B], SP[SP_TD_FBASE], n_g, t_lim)
         dy[b + W_TD] = (t_q - tau0) / SP[SP_J_TD]
@@ -214,25 +220,12 @@ def quill_rates(t, y, b, SP, tau0, dy):
         if t < SP[SP_RAMP]:
             dy[b + TD_TLP] = (tau0 - tlp) / TRACK_TIME
         else:
-            # the reduction is limited to SP_TD_CUT x the set speed (quill never stalls)
-            cut = (tau0 - tlp) / SP[SP_TD_Z]
-            limit = SP[SP_TD_CUT] * abs(SP[SP_OMEGA_SET])
-            if cut > limit:
-                cut = limit
-            elif cut < -limit:
-                cut = -limit
-            ref -= cut
+            ref -= soft_torque_cut(tau0, tlp, SP[SP_TD_Z], SP[SP_TD_CUT], SP[SP_OMEGA_SET])
             dy[b + TD_TLP] = (tau0 - tlp) / SP[SP_TD_TF]
     error = ref - w
-    # torque ceiling: breakdown torque at the quill (field weakening above the base
-    # frequency) or the torque limit, as in step.top_drive_update
-    t_max = t_lim
-    f_s = SP[SP_TD_POLE_PAIRS] * n_g * abs(ref) / (2.0 * math.pi)
-    t_break = n_g * SP[SP_TD_TB]
-    if f_s > SP[SP_TD_FBASE]:
-        t_break *= (SP[SP_TD_FBASE] / f_s) ** 2
-    if t_max <= 0.0 or t_max > t_break:
-        t_max = t_break
+    # torque ceiling as in step.top_drive_update
+    t_max = drive_torque_ceiling(ref, SP[SP_TD_POLE_PAIRS], n_g, SP[SP_TD_TB], SP[SP_TD_FBASE],
+                                 t_lim)
     t_cmd, saturated = speed_loop_torque(error, y[b + TD_INT], SP[SP_TD_KP], SP[SP_TD_KI],
                                          t_max)
     if saturated == 0.0:

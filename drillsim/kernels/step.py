@@ -21,7 +21,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from drillsim.kernels.jit import kernel
 
 from drillsim.kernels.bit_rock import detournay_contact, linear_rop, yigit_contact
 from drillsim.kernels.boundaries import (
@@ -37,9 +36,16 @@ from drillsim.kernels.friction import (
     contact_2d,
     contact_independent,
 )
+from drillsim.kernels.jit import kernel
 from drillsim.kernels.mud_motor import pdm_torque
 from drillsim.kernels.normal_force import soft_string_normal_force
-from drillsim.kernels.top_drive import induction_quill_torque, speed_loop_torque
+from drillsim.kernels.top_drive import (
+    drive_torque_ceiling,
+    induction_quill_torque,
+    soft_torque_cut,
+    speed_loop_torque,
+    vf_supply_frequency,
+)
 from drillsim.layout import (
     E_AGITATOR,
     E_BIT,
@@ -72,10 +78,10 @@ from drillsim.layout import (
     O_BIT_POS,
     O_BLOCK_POS,
     O_CONTACT,
-    O_PENETRATION,
     O_HOOKLOAD,
     O_MOTOR_DP,
     O_MOTOR_TORQUE,
+    O_PENETRATION,
     O_ROP,
     O_ROTOR_REL,
     O_SURF_TORQUE,
@@ -113,6 +119,7 @@ from drillsim.layout import (
     SP_FLOW,
     SP_GRAV,
     SP_HL_ZERO,
+    SP_J_TD,
     SP_K_DL,
     SP_KC,
     SP_KI_AD,
@@ -130,6 +137,7 @@ from drillsim.layout import (
     SP_PDM_RLEAK,
     SP_PDM_VR,
     SP_RAMP,
+    SP_S0,
     SP_TD_CONTROL,
     SP_TD_CUT,
     SP_TD_FBASE,
@@ -144,15 +152,13 @@ from drillsim.layout import (
     SP_TD_TF,
     SP_TD_TLIM,
     SP_TD_Z,
-    SP_J_TD,
-    SP_S0,
     SP_V_B,
     SP_WOB_SET,
     SP_ZETA_A,
-    TH_ROTOR,
     TD_INT,
     TD_TLP,
     TD_TORQUE,
+    TH_ROTOR,
     TH_TD,
     V_HOOK,
     W_ROTOR,
@@ -189,7 +195,7 @@ def top_drive_update(t, h, y, b, SP, tau0):
     control = SP[SP_TD_CONTROL]
     if control == 0.0:
         # V/f: the supply frequency puts the synchronous speed at the set quill speed
-        f_s = SP[SP_TD_POLE_PAIRS] * n_g * SP[SP_OMEGA_SET] * ramp / (2.0 * math.pi)
+        f_s = vf_supply_frequency(SP[SP_OMEGA_SET] * ramp, SP[SP_TD_POLE_PAIRS], n_g)
         t_q, slope = induction_quill_torque(w, f_s, SP[SP_TD_POLE_PAIRS], SP[SP_TD_TB],
                                             SP[SP_TD_SLIP_B], SP[SP_TD_FBASE], n_g, t_lim)
         # J (w' - w)/h = T_q + dT_q/dw (w' - w) - tau_0   (slope <= 0, implicit)
@@ -203,23 +209,12 @@ def top_drive_update(t, h, y, b, SP, tau0):
         # engaged after the start-up ramp (the low-pass tracks tau_0 during it)
         if t < SP[SP_RAMP]:
             y[b + TD_TLP] = tau0
-        # the reduction is limited to half the set speed so the quill never stalls
-        cut = (tau0 - y[b + TD_TLP]) / SP[SP_TD_Z]
-        limit = SP[SP_TD_CUT] * abs(SP[SP_OMEGA_SET])
-        if cut > limit:
-            cut = limit
-        elif cut < -limit:
-            cut = -limit
-        ref -= cut
+        ref -= soft_torque_cut(tau0, y[b + TD_TLP], SP[SP_TD_Z], SP[SP_TD_CUT],
+                               SP[SP_OMEGA_SET])
         y[b + TD_TLP] += h * (tau0 - y[b + TD_TLP]) / SP[SP_TD_TF]
     error = ref - w
-    t_max = t_lim
-    f_s = SP[SP_TD_POLE_PAIRS] * n_g * abs(ref) / (2.0 * math.pi)
-    t_break = n_g * SP[SP_TD_TB]
-    if f_s > SP[SP_TD_FBASE]:
-        t_break *= (SP[SP_TD_FBASE] / f_s) ** 2
-    if t_max <= 0.0 or t_max > t_break:
-        t_max = t_break
+    t_max = drive_torque_ceiling(ref, SP[SP_TD_POLE_PAIRS], n_g, SP[SP_TD_TB], SP[SP_TD_FBASE],
+                                 t_lim)
     t_cmd, saturated = speed_loop_torque(error, y[b + TD_INT], SP[SP_TD_KP], SP[SP_TD_KI], t_max)
     if saturated == 0.0:
         y[b + TD_INT] += h * error  # anti-windup: integrate only when not saturated

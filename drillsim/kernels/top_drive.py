@@ -84,3 +84,34 @@ def speed_loop_torque(error, integral, kp, ki, t_max):
     if t_max > 0.0 and abs(t_cmd) > t_max:
         return math.copysign(t_max, t_cmd), 1.0
     return t_cmd, 0.0
+
+
+@kernel
+def vf_supply_frequency(omega_ref, pole_pairs, n_g):
+    """VFD frequency that puts the synchronous speed at the quill speed omega_ref (Hz):
+    f_s = p n_g W / (2 pi)."""
+    return pole_pairs * n_g * omega_ref / TWO_PI
+
+
+@kernel
+def drive_torque_ceiling(omega_ref, pole_pairs, n_g, t_b0, f_base, t_limit):
+    """Largest quill torque of the drive at speed omega_ref (N m): n_g T_b(f_s), field
+    weakened above the base frequency, capped by the torque limit when one is set."""
+    t_max = n_g * breakdown_torque(vf_supply_frequency(abs(omega_ref), pole_pairs, n_g),
+                                   t_b0, f_base)
+    if t_limit > 0.0 and t_limit < t_max:
+        return t_limit
+    return t_max
+
+
+@kernel
+def soft_torque_cut(tau0, tau_lp, impedance, max_cut, omega_set):
+    """Speed-reference reduction of the soft-torque loop (rad/s):
+    (tau_0 - tau_lp) / Z_c, limited to +-max_cut x |W_set| so the quill never stalls."""
+    cut = (tau0 - tau_lp) / impedance
+    limit = max_cut * abs(omega_set)
+    if cut > limit:
+        return limit
+    if cut < -limit:
+        return -limit
+    return cut
