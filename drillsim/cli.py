@@ -318,9 +318,10 @@ def plot(
 
 def _register_commands() -> None:
     """Commands that live in their own modules."""
-    from drillsim import cli_agitator, cli_tune
+    from drillsim import cli_agitator, cli_sweep, cli_tune
 
     cli_tune.register(app)
+    cli_sweep.register(app)
     cli_agitator.register(app)
 
 

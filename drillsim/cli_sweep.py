@@ -20,11 +20,12 @@ from drillsim.errors import EXIT_INTERRUPTED, EXIT_SIMULATION_FAILED
 def sweep(
     study: Path = typer.Argument(..., help="Study file (YAML): base plan, grid/cases, output."),
     workers: Optional[int] = typer.Option(
-        None, "--workers", "-j", help="Local worker processes (default: the number of cores)."),
+        None, "--workers", "-j",
+        help="Local worker processes (default: the number of cores this process may use)."),
     scheduler: Optional[str] = typer.Option(
         None, "--scheduler",
         help="Run the cases on a Dask distributed cluster, e.g. tcp://host:8786 "
-             "(needs pip install 'drillsim[cluster]')."),
+             "(needs Dask: the 'cluster' extra of drillsim)."),
     output: Optional[Path] = typer.Option(
         None, "-o", "--output", help="Output folder (default: the study's output:)."),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress, no closing line."),
@@ -35,35 +36,31 @@ def sweep(
 
     Example: drillsim sweep configs/studies/agitator_sweep_demo.yaml --workers 2
     """
-    from drillsim.cli import _err, _fail, _print_json, _restore_sigterm, _sigterm_as_interrupt
+    from drillsim.cli import _err, _print_json, _restore_sigterm, _sigterm_as_interrupt, exit_codes
 
     previous = _sigterm_as_interrupt()
     t0 = time.perf_counter()
     try:
-        from drillsim import sweep as sw
-        from drillsim.errors import ConfigError, Problem
+        with exit_codes():
+            from drillsim import sweep as sw
+            from drillsim.errors import ConfigError, Problem
 
-        if workers is not None and scheduler:
-            raise ConfigError([Problem("--workers", "--workers is for local runs; with "
-                                       "--scheduler the cluster's workers run the cases")])
-        loaded = sw.load_study(study, output=output)
-        show_bar = not quiet and not as_json and sys.stderr.isatty()
-        if show_bar:
-            report = _with_bar(sw, loaded, workers, scheduler)
-        else:
-            def line(done, total, row):
-                if quiet:
-                    return
-                what = "reused" if row.reused else row.status
-                tail = f": {row.error}" if row.status != sw.STATUS_OK else ""
-                _err(f"[{done}/{total}] {row.case.name} {what}{tail}")
+            if workers is not None and scheduler:
+                raise ConfigError([Problem("--workers", "--workers is for local runs; with "
+                                           "--scheduler the cluster's workers run the cases")])
+            loaded = sw.load_study(study, output=output)
+            if not quiet and not as_json and sys.stderr.isatty():
+                report = _with_bar(sw, loaded, workers, scheduler)
+            else:
+                def line(done, total, row):
+                    if quiet:
+                        return
+                    what = "reused" if row.reused else row.status
+                    tail = f": {row.error}" if row.status != sw.STATUS_OK else ""
+                    _err(f"[{done}/{total}] {row.case.name} {what}{tail}")
 
-            report = sw.execute_study(loaded, workers=workers, scheduler=scheduler,
-                                      progress=line)
-    except BaseException as exc:  # noqa: BLE001 - mapped to exit codes
-        if isinstance(exc, typer.Exit):
-            raise
-        _fail(exc)
+                report = sw.execute_study(loaded, workers=workers, scheduler=scheduler,
+                                          progress=line)
     finally:
         _restore_sigterm(previous)
     wall = time.perf_counter() - t0
@@ -101,18 +98,28 @@ def sweep(
 
 def _with_bar(sw, study, workers, scheduler):
     from rich.console import Console
-    from rich.progress import (BarColumn, MofNCompleteColumn, Progress, TextColumn,
-                               TimeElapsedColumn, TimeRemainingColumn)
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        TextColumn,
+        TimeElapsedColumn,
+        TimeRemainingColumn,
+    )
 
+    # no refresh thread (auto_refresh=False): the local pool forks its workers while the
+    # bar is up, and a fork must not copy a thread that may hold the console's locks
     with Progress(TextColumn("cases"), BarColumn(), MofNCompleteColumn(),
                   TimeElapsedColumn(), TimeRemainingColumn(),
-                  TextColumn("{task.description}"), transient=True,
+                  TextColumn("{task.description}"), transient=True, auto_refresh=False,
                   console=Console(stderr=True)) as bar:
         task = bar.add_task("", total=len(study.cases))
+        bar.refresh()
 
         def update(done, total, row):
             mark = "" if row.status == sw.STATUS_OK else f" {row.status.upper()}"
             bar.update(task, completed=done, total=total, description=f"{row.case.name}{mark}")
+            bar.refresh()
 
         return sw.execute_study(study, workers=workers, scheduler=scheduler, progress=update)
 

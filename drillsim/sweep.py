@@ -106,6 +106,7 @@ class Study:
     columns: list[str] = field(default_factory=list)  # override paths, in study order
     positions: object = field(default=None, repr=False)  # PositionMap of the study file
     grid_keys: list[str] = field(default_factory=list)
+    source: str = ""  # the study file as named (error messages)
     case_origins: list = field(default_factory=list, repr=False)  # index in cases: or None
 
 
@@ -179,11 +180,13 @@ def _value_label(value: object) -> str:
         text = value
     elif value is None:
         text = "null"
+    elif isinstance(value, list):
+        text = "-".join(_value_label(v) for v in value)
     else:
         text = json.dumps(value, separators=(",", ""), ensure_ascii=True)
     text = re.sub(r"\s+", "", text)
-    text = re.sub(r"[^A-Za-z0-9.+-]+", "-", text)
-    return text.strip("-") or "_"
+    text = re.sub(r"[^A-Za-z0-9._+-]+", "-", text)
+    return re.sub(r"__+", "_", text) or "_"  # "__" separates the overrides
 
 
 def _key_labels(keys: Sequence[str]) -> dict[str, str]:
@@ -265,7 +268,8 @@ def load_study(path: Path | str, output: Path | str | None = None) -> Study:
     base_path = None
     if base is None:
         problems.append(_study_problem(positions, (), "missing required key 'base' (the well "
-                                       "plan the cases change, e.g. base: ../horizontal_well.yaml)"))
+                                       "plan the cases change, e.g. base: "
+                                       "../horizontal_well.yaml)"))
     elif not isinstance(base, str) or not base.strip():
         problems.append(_study_problem(positions, ("base",),
                                        f"expected the path of a well plan, got {base!r}"))
@@ -379,7 +383,7 @@ def load_study(path: Path | str, output: Path | str | None = None) -> Study:
     return Study(
         path=path.resolve(), base=base_path, output=out_path, description=description,
         cases=[Case(name, m) for name, m in zip(names, maps)], columns=keys,
-        positions=positions, case_origins=origins, grid_keys=grid_keys,
+        positions=positions, case_origins=origins, grid_keys=grid_keys, source=source,
     )
 
 
@@ -423,7 +427,7 @@ def _prepare_jobs(study: Study) -> list[_Job]:
     once, at the study key that caused it, or in the base plan for the cases it hits)."""
     from drillsim.config.loader import load_plan_text
 
-    source = str(study.path)
+    source = study.source or str(study.path)
     try:
         text = study.base.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:
@@ -500,7 +504,7 @@ class _Lock:
         self.path = folder / LOCK_NAME
         self.held = False
 
-    def __enter__(self) -> "_Lock":
+    def __enter__(self) -> _Lock:
         for _ in range(2):
             try:
                 fd = os.open(self.path, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o644)
@@ -587,7 +591,7 @@ def _worker_init(warm: dict | None) -> None:
                 signal.signal(sig, _idle_signal)
         except ValueError:
             pass
-    import drillsim.simulation  # noqa: F401
+    import drillsim.simulation
     import drillsim.summary  # noqa: F401
 
     if warm is not None and not _WorkerState.warm:
@@ -636,6 +640,11 @@ def run_case(spec: dict) -> dict:
         loaded = load_plan_text(spec["text"], spec["base_dir"], spec["source"],
                                 spec["overrides"])
         loaded.path = Path(spec["source"])
+        # The results of simulation.run depend (in the last digits, and chaotic cases far
+        # more) on where its output chunks end, which it sizes from the measured wall
+        # time. A fixed chunk schedule (200 samples, then 5000 at a time) makes a case
+        # give the same numbers in every process: local pool, Dask worker, rerun.
+        simulation.CHUNK_WALL_TARGET = math.inf
         simulation.run(loaded, out, overwrite=True)
         with h5py.File(out, "r+") as f:
             f.attrs[NAME_ATTR] = name
@@ -668,7 +677,8 @@ def _apply(row: CaseRow, result: dict) -> None:
 
 
 def _pool_context():
-    # fork on Linux: the workers inherit the imported modules; elsewhere spawn
+    """fork on Linux (the workers inherit the imported modules and compiled kernels),
+    spawn elsewhere; DRILLSIM_SWEEP_SPAWN=1 asks for spawn on Linux too (tests)."""
     if (sys.platform.startswith("linux") and "fork" in mp.get_all_start_methods()
             and not os.environ.get("DRILLSIM_SWEEP_SPAWN")):
         return mp.get_context("fork")
@@ -691,14 +701,24 @@ def _terminate_workers(executor) -> None:
             pass
 
 
+def usable_cores() -> int:
+    """The cores this process may run on (a job scheduler's allocation, a container's
+    CPU set), else the machine's core count."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except (AttributeError, OSError):
+        return os.cpu_count() or 1
+
+
 def _run_local(jobs: list[_Job], rows: dict[int, CaseRow], workers: int,
                done: Callable[[CaseRow], None]) -> bool:
     """Run the jobs in a process pool. Returns True when interrupted.
 
     A worker that dies (a crash, out of memory) breaks the pool; the cases left are then
-    run one at a time in fresh pools, so the one that kills its worker is identified,
-    recorded as failed, and the others still run."""
-    import drillsim.simulation  # noqa: F401 - imported once here, inherited by fork
+    run one at a time in fresh pools until the one that kills its worker is identified
+    and recorded as failed, and then in parallel again: the others still run."""
+    # imported once here, inherited by forked workers
+    import drillsim.simulation
     import drillsim.summary  # noqa: F401
 
     ctx = _pool_context()
@@ -740,7 +760,9 @@ def _run_local(jobs: list[_Job], rows: dict[int, CaseRow], workers: int,
                 _apply(rows[job.index], {"status": STATUS_FAILED, "error": (
                     "the worker process running this case died (crash or out of memory)")})
                 done(rows[job.index])
-            serial = True
+                serial = False
+            else:
+                serial = True
     return False
 
 
@@ -949,7 +971,7 @@ def execute_study(study: Study, workers: int | None = None, scheduler: str | Non
                     except Exception:  # noqa: BLE001
                         pass
             elif todo:
-                n = workers if workers is not None else (os.cpu_count() or 1)
+                n = workers if workers is not None else usable_cores()
                 interrupted = _run_local(todo, rows, n, done)
         except KeyboardInterrupt:
             interrupted = True

@@ -11,7 +11,11 @@ grid:
   simulation.duration: [40]
   string.agitator.frequency: [5, 10, 15, 20]
   string.agitator.force_amplitude: ["0 kN", "20 kN", "40 kN"]
-  # drill pipe between the agitator and the MWD collar: agitator about 150, 250, 500 m
-  # behind the bit
-  string.4.length: [120, 220, 470]
+# placement: the drill pipe between the agitator and the MWD collar (string.4) sets the
+# agitator's distance to the bit, about 146, 246 and 496 m; the pipe above the agitator
+# (string.2) shortens or lengthens by the same amount so the string still fits the hole
+cases:
+  - {string.4.length: 120, string.2.length: 1617.7}
+  - {string.4.length: 220, string.2.length: 1517.7}
+  - {string.4.length: 470, string.2.length: 1267.7}
 output: ../../runs/agitator_sliding

@@ -582,8 +582,12 @@ def mechanical_energy(y, NP, SP):
 
 
 @kernel
-def advance(y, fs, NP, SP, E, t0, h, n_samples, every, out, onode, aux, energy):
-    """Run n_samples * every steps from t0, storing a sample every `every` steps.
+def advance(y, fs, NP, SP, E, k0, h, n_samples, every, out, onode, aux, energy):
+    """Run n_samples * every steps from step number k0, a sample every `every` steps.
+
+    Time is (k0 + k) h from the global step count, so the result does not depend on how
+    a run is cut into chunks (with t0 + k h it would, by rounding, and the stick-slip
+    dynamics amplify any difference).
 
     energy (n_samples, N_E + 1): the cumulative work terms E and, last, the mechanical
     energy at each sample.
@@ -596,13 +600,13 @@ def advance(y, fs, NP, SP, E, t0, h, n_samples, every, out, onode, aux, energy):
     tau = np.zeros(n + 1)
     v_old = np.zeros(n)
     w_old = np.zeros(n)
-    k = 0
+    k = k0
     for s in range(n_samples):
         for _ in range(every):
-            step(y, fs, NP, SP, E, t0 + k * h, h, f, tau, v_old, w_old, aux)
+            step(y, fs, NP, SP, E, k * h, h, f, tau, v_old, w_old, aux)
             k += 1
         # the agitator force at the sample time; spring forces at the sampled state
-        aux[A_AG] = agitator_force_at(t0 + k * h, SP)
+        aux[A_AG] = agitator_force_at(k * h, SP)
         _spring_forces(y, NP, SP, f, tau, aux)
         record(y, fs, NP, SP, f, tau, aux, out, onode, s)
         for k_e in range(E.shape[0]):

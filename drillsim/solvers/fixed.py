@@ -42,13 +42,13 @@ class FixedStepSolver:
         out = np.zeros((L.N_OUT, n_samples))
         onode = np.zeros((L.N_ONODE, n_samples, n))
         energy = np.zeros((n_samples, L.N_E + 1))
-        t0 = self.samples_done * self.sample_interval
+        k0 = self.samples_done * self.every  # global step number of the chunk's start
         written, status, node = advance(self.y, self.fs, self.model.NP, self.model.SP, self.E,
-                                        t0, self.dt, n_samples, self.every, out, onode,
+                                        k0, self.dt, n_samples, self.every, out, onode,
                                         self.aux, energy)
         start = self.samples_done
         self.samples_done += written
-        time = (np.arange(start, start + written) + 1) * self.sample_interval
+        time = ((np.arange(start, start + written) + 1) * self.every) * self.dt
         return Chunk(time, out[:, :written], onode[:, :written], energy[:written], status, node)
 
     def initial_sample(self) -> Chunk:
