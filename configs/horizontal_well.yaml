@@ -29,5 +29,5 @@ operation:
   surface_rpm: 60
   flow_rate: "400 gpm"
 simulation:
-  duration: 10
+  duration: 20
   segment_length: 30

@@ -257,7 +257,7 @@ def _stderr_console():
 def _summary_text(d: dict) -> str:
     def fmt(key, scale, unit, digits=1):
         v = d.get(key)
-        return "n/a" if v is None else f"{v * scale:.{digits}f} {unit}"
+        return "n/a" if v is None else f"{round(v * scale, digits) + 0.0:.{digits}f} {unit}"
 
     rows = [
         ("window", f"{d['from']:.2f} - {d['to']:.2f} s"),
