@@ -42,8 +42,13 @@ def validate(loaded) -> dict:
         raise loaded.annotate(exc) from None
     depth = hole_depth(plan)
     end = trajectory.at(depth)
-    limit = step_limit(bundle, plan.rig.hook_mass, plan.rig.drill_line_stiffness,
-                       plan.simulation.material_damping_ratio)
+    try:
+        limit = step_limit(bundle, plan.rig.hook_mass, plan.rig.drill_line_stiffness,
+                           plan.simulation.material_damping_ratio)
+        axial = axial_frequencies(bundle, 5).tolist()
+        torsional = torsional_frequencies(bundle, 5).tolist()
+    except ValueError as exc:  # a string whose modes cannot be computed (as at `run`)
+        raise ConfigError([Problem("string", str(exc))], str(loaded.path)) from None
     static = torque_drag(bundle, block_weight=plan.rig.block_weight)
     return {
         "name": plan.name,
@@ -58,8 +63,8 @@ def validate(loaded) -> dict:
         "string_weight_air": float(bundle.weight_air.sum()),
         "string_weight_buoyed": float(bundle.weight_buoyed.sum()),
         "static_hookload": float(static.rotating_hookload),
-        "natural_frequencies_axial": axial_frequencies(bundle, 5).tolist(),
-        "natural_frequencies_torsional": torsional_frequencies(bundle, 5).tolist(),
+        "natural_frequencies_axial": axial,
+        "natural_frequencies_torsional": torsional,
         "stable_time_step": limit.stable_time_step,
         "default_time_step": limit.default_dt,
     }

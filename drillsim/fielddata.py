@@ -345,6 +345,21 @@ def _parse_cell(text: str, path: Path, line: int, header: str, null: float | Non
     return value
 
 
+def _scaled(values: np.ndarray, spec: ColumnSpec, path: Path, lines: np.ndarray,
+            what: str = "line") -> np.ndarray:
+    """values * spec.factor, refusing a value that overflows in the stored unit."""
+    with np.errstate(over="ignore"):
+        out = values * spec.factor
+    bad = np.isinf(out) & np.isfinite(values)
+    if bad.any():
+        r = int(np.flatnonzero(bad)[0])
+        raise FieldDataError(
+            f"{path} {what} {int(lines[r])}, column {spec.header!r}: {values[r]:.6g} "
+            f"{spec.unit} is too large to convert to {TARGET_UNIT[CANONICAL[spec.canonical]]}; "
+            "fix the value or leave the cell empty")
+    return out
+
+
 _COMMENT = re.compile(r"^\s*#")
 
 
@@ -386,7 +401,7 @@ def read_csv(path: Path | str, columns: list[ColumnMap] | None = None) -> FieldD
         for r, row in enumerate(data_rows):
             cell = row[index] if index < len(row) else ""
             out[r] = _parse_cell(cell, p, int(line_no[r]), spec.header)
-        values[name] = out * spec.factor
+        values[name] = _scaled(out, spec, p, line_no)
     return FieldData(p, "csv", headers, {k: v[1] for k, v in found.items()}, values, line_no)
 
 
@@ -450,7 +465,7 @@ def read_las(path: Path | str, columns: list[ColumnMap] | None = None) -> FieldD
         if bad.any():
             raise FieldDataError(
                 f"{p}: curve {spec.header!r} row {int(np.flatnonzero(bad)[0]) + 1} is not finite")
-        values[name] = arr * spec.factor
+        values[name] = _scaled(arr, spec, p, np.arange(1, arr.size + 1), "row")
         n = arr.size
     lines = np.arange(1, (n or 0) + 1, dtype=np.int64)
     return FieldData(p, "las", headers, {k: v[1] for k, v in found.items()}, values, lines,

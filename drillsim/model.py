@@ -336,7 +336,16 @@ def build_model(plan: WellPlan, trajectory: Trajectory, bundle: SegmentBundle | 
             amplitude = component.force_amplitude
             if amplitude is None:
                 # F_a = c_F Q^2
-                amplitude = component.force_per_flow_squared * op.flow_rate**2
+                amplitude = component.force_per_flow_squared * op.flow_rate * op.flow_rate
+            if not (math.isfinite(freq) and math.isfinite(amplitude)):
+                from drillsim.errors import ConfigError, Problem
+
+                raise ConfigError([Problem(
+                    "operation.flow_rate",
+                    f"the agitator (string.{index}) gets a frequency of {freq:.6g} Hz and a "
+                    f"force amplitude of {amplitude:.6g} N from its flow laws at "
+                    f"{op.flow_rate:.6g} m3/s; lower the flow rate or give "
+                    f"string.{index}.frequency and force_amplitude")])
             NP[L.NP_AG, agitator_node] = 1.0
             SP[L.SP_AG_F0] = component.mean_force
             SP[L.SP_AG_FA] = amplitude

@@ -8,13 +8,18 @@ last), integrator settings and the references of the sub-models.
 Crash safety: the file is open only while a chunk is appended (milliseconds every
 ~0.25 s of wall time) and closed in between, so a process killed while it computes
 (SIGKILL, power loss) leaves a closed, consistent file holding every chunk written so
-far, with complete = false. SIGINT/SIGTERM are handled by drillsim.simulation, which
-stops between chunks.
+far, with complete = false. The empty layout is written under a temporary name and
+renamed into place, so the file never exists half-made. Before each append the free
+space is checked: a full disk stops the run (OSError) with the file as the last append
+left it. SIGINT/SIGTERM are handled by drillsim.simulation, which stops between chunks.
 """
 
 from __future__ import annotations
 
+import errno
 import json
+import os
+import shutil
 from dataclasses import dataclass
 from datetime import datetime, timezone
 from pathlib import Path
@@ -91,10 +96,31 @@ class RunWriter:
     motor: bool
     agitator: bool
     rows: int = 0
+    chunk: int = 256  # rows per HDF5 chunk
+
+    # left free on the disk after every append, for the closing attributes (the error,
+    # the energy audit) and the metadata an append adds
+    SPACE_RESERVE = 512 * 1024
 
     @classmethod
     def create(cls, path: Path, md_nodes: np.ndarray, config_yaml: str, resolved: dict,
                settings: dict, motor: bool, agitator: bool, chunk: int = 256) -> "RunWriter":
+        # the layout is written under a temporary name and renamed into place when it is
+        # complete: a process killed meanwhile leaves no half-made file at `path`
+        path = Path(path)
+        part = path.with_name(f".{path.name}.{os.getpid()}.part")
+        try:
+            writer = cls._create_layout(part, md_nodes, config_yaml, resolved, settings,
+                                        motor, agitator, chunk)
+            os.replace(part, path)
+        finally:
+            part.unlink(missing_ok=True)
+        writer.path = path
+        return writer
+
+    @classmethod
+    def _create_layout(cls, path: Path, md_nodes, config_yaml, resolved, settings, motor,
+                       agitator, chunk) -> RunWriter:
         f = h5py.File(path, "w")
         f.attrs["drillsim_version"] = __version__
         f.attrs["config_yaml"] = config_yaml
@@ -114,7 +140,7 @@ class RunWriter:
         md.attrs["units"] = "m"
         md.attrs["description"] = "measured depth of each node (bottom of its segment)"
         md.make_scale("md")
-        writer = cls(Path(path), n, motor, agitator)
+        writer = cls(Path(path), n, motor, agitator, chunk=chunk)
         for name, _, units, desc in writer._scalar_channels() + ENERGY_CHANNELS:
             writer._create(f, name, (0,), (None,), (chunk,), units, desc)
         writer._create(f, "bit/depth", (0,), (None,), (chunk,), "m", "measured depth of the bit")
@@ -150,8 +176,10 @@ class RunWriter:
             return
         start = self.rows
         end = start + m
+        self._check_space(start, end)
 
-        with h5py.File(self.path, "a") as f:
+        # "r+": a file deleted during the run is an error, not silently created anew
+        with h5py.File(self.path, "r+") as f:
 
             def put(name, values):
                 ds = f[name]
@@ -168,8 +196,35 @@ class RunWriter:
                 put(name, mech[:m] if ch is None else energy[:m, ch])
         self.rows = end
 
+    def _check_space(self, start: int, end: int) -> None:
+        """Raise OSError(ENOSPC) before an append that would not fit on the disk: HDF5
+        does not report a failed chunk write until the file is closed (and then only as
+        ignored exceptions), so a full disk would leave a broken file. Checked first, the
+        file stays as the last append left it, readable."""
+        folder = self.path.parent
+        if not folder.is_dir():
+            raise FileNotFoundError(errno.ENOENT, "the output folder no longer exists",
+                                    str(folder))
+        if not self.path.is_file():
+            raise FileNotFoundError(errno.ENOENT, "the output file was deleted during the run",
+                                    str(self.path))
+        chunk = self.chunk
+        new_chunks = -(-end // chunk) - (-(-start // chunk))  # ceil(end/c) - ceil(start/c)
+        if new_chunks <= 0:
+            return
+        n_scalar = len(self._scalar_channels()) + len(ENERGY_CHANNELS) + 2  # + time, depth
+        row_bytes = 8 * n_scalar + self.n_nodes * sum(
+            1 if name.endswith("stuck") else 4 for name, *_ in NODE_CHANNELS)
+        need = new_chunks * chunk * row_bytes + self.SPACE_RESERVE
+        free = shutil.disk_usage(folder).free
+        if free < need:
+            raise OSError(errno.ENOSPC,
+                          f"No space left on device: {free / 1e6:.2f} MB free in {folder}, "
+                          f"the next {new_chunks * chunk} samples need {need / 1e6:.2f} MB",
+                          str(self.path))
+
     def finish(self, complete: bool, attrs: dict) -> None:
-        with h5py.File(self.path, "a") as f:
+        with h5py.File(self.path, "r+") as f:
             for key, value in attrs.items():
                 f.attrs[key] = value if not isinstance(value, (dict, list)) else json.dumps(value)
             f.attrs["complete"] = bool(complete)

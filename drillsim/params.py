@@ -17,6 +17,8 @@ from drillsim.trajectory import Trajectory, trajectory_from_config
 DEG = math.pi / 180.0
 RPM = 2.0 * math.pi / 60.0  # rad/s per rpm
 
+MAX_SEGMENTS = 100_000  # more is a mistake (a 15 km string at 15 cm), and memory-bound
+
 DEFAULT_FRICTION = {"cased": (0.24, 0.20), "open": (0.30, 0.25)}  # MODEL.md 9 [DEF]
 
 
@@ -140,7 +142,13 @@ def build_bundle(plan: WellPlan, trajectory: Trajectory, depth: float | None = N
             bit = comp
             continue
         length = comp.md_bottom - comp.md_top
-        n_seg = max(1, int(round(length / seg_len)))
+        ratio = length / seg_len
+        if not len(rows) + ratio <= MAX_SEGMENTS:  # also when not finite
+            raise ValueError(
+                f"a segment length of {seg_len:.6g} m makes more than {MAX_SEGMENTS} segments "
+                f"of the {placed[-1].md_bottom:.6g} m string (string.{comp.index} alone "
+                f"{ratio:.6g}); raise simulation.segment_length")
+        n_seg = max(1, int(round(ratio)))
         edges = np.linspace(comp.md_top, comp.md_bottom, n_seg + 1)
         for a, b in zip(edges[:-1], edges[1:]):
             rows.append([comp, float(a), float(b), float(b - a)])
@@ -193,8 +201,9 @@ def build_bundle(plan: WellPlan, trajectory: Trajectory, depth: float | None = N
     mass_steel[-1] += extra_mass
     inertia[-1] += extra_inertia
     # k_a = E A / L ;  k_t = G I_p / L
-    k_axial = E * area / stiff_len
-    k_torsion = G * polar / stiff_len
+    with np.errstate(divide="ignore"):  # a zero length is refused by _check_segments
+        k_axial = E * area / stiff_len
+        k_torsion = G * polar / stiff_len
     # a shock tool's spring replaces the steel compliance of its segments (in series:
     # each of its n segments gets n k_st)
     for index, component in enumerate(plan.string):
@@ -204,6 +213,9 @@ def build_bundle(plan: WellPlan, trajectory: Trajectory, depth: float | None = N
     # W_air = m' g L ;  W_b = W_air (1 - rho_f / rho_s)  (same mud inside and outside)
     weight_air = mass_steel * G_ACCEL
     weight_buoyed = weight_air * (1.0 - rho_f / rho_s)
+    _check_segments(plan, comp_index, md_top, md_bottom, stiff_len,
+                    mass=mass, inertia=inertia, axial_stiffness=k_axial,
+                    torsional_stiffness=k_torsion, buoyed_weight=weight_buoyed)
 
     sections = [_section_at(plan, m) for m in 0.5 * (md_top + md_bottom)]
     hole = np.array([section_diameter(s) for s in sections])
@@ -226,6 +238,35 @@ def build_bundle(plan: WellPlan, trajectory: Trajectory, depth: float | None = N
         bit_depth=float(md_bottom[-1]), hole_depth=hole_depth(plan),
         bit_diameter=float(bit.od) if bit is not None else float(od[-1]),
     )
+
+
+def _check_segments(plan: WellPlan, comp_index, md_top, md_bottom, stiff_len, **arrays) -> None:
+    """Every segment needs a length, a finite positive mass, inertia and stiffness and a
+    finite weight: values that pass the schema one by one can still break this (a
+    component too short to be a segment at its depth, a density or modulus so large that
+    a product overflows). Raises ValueError naming the component."""
+    bad = ~(np.isfinite(stiff_len) & (stiff_len > 0))
+    what = "length"
+    for name, values in arrays.items():
+        if bad.any():
+            break
+        ok = np.isfinite(values)
+        if name != "buoyed_weight":
+            ok &= values > 0
+        bad, what = ~ok, name.replace("_", " ")
+    if not bad.any():
+        return
+    i = int(np.flatnonzero(bad)[0])
+    c = int(comp_index[i])
+    kind = plan.string[c].type
+    where = f"string.{c} ({kind}), the segment at MD {md_top[i]:.6g}-{md_bottom[i]:.6g} m"
+    if what == "length":
+        raise ValueError(f"{where}: the segment has no length at this depth (string.{c}.length "
+                         f"= {plan.string[c].length:.6g} m is too short); make it longer")
+    value = arrays[what.replace(" ", "_")][i]
+    raise ValueError(f"{where}: its {what} is {value:.6g}; check string.{c}.length, od, id and "
+                     "linear_mass, and the material and fluid values (too small or too large "
+                     "for the model)")
 
 
 def bundle_from_loaded(loaded, **kwargs) -> tuple[SegmentBundle, Trajectory]:

@@ -109,7 +109,10 @@ def prepare(loaded) -> Model:
 def make_solver(model: Model):
     plan = model.plan
     integ = plan.simulation.integrator
-    limit = model_step_limit(model)
+    try:
+        limit = model_step_limit(model)
+    except ValueError as exc:  # a string whose modes cannot be computed
+        raise ConfigError([Problem("string", str(exc))]) from None
     interval = plan.simulation.output.interval
     if integ.method == "lsoda":
         from drillsim.solvers.lsoda import LsodaSolver
@@ -223,14 +226,13 @@ def _run(loaded, output: Path, progress, duration, stop: _StopSignals) -> RunRes
                       bit_depth)
 
     mech0 = float(first.energy[0, -1])
-    write(first)
-
     wall0 = _time.perf_counter()
     done = 0
     chunk_samples = max(1, min(200, n_total))
     last_energy = first.energy[0]
     status_error: SolverError | None = None
     try:
+        write(first)  # a full disk or a vanished folder may strike at the first sample
         while done < n_total and stop.signum is None:
             m = min(chunk_samples, n_total - done)
             t_chunk = _time.perf_counter()
@@ -284,7 +286,10 @@ def _run(loaded, output: Path, progress, duration, stop: _StopSignals) -> RunRes
         attrs["error"] = str(status_error)
     if interrupted:
         attrs["error"] = f"interrupted ({stop.name})"
-    writer.finish(complete, attrs)
+    try:
+        writer.finish(complete, attrs)
+    except OSError as exc:  # the folder vanished after the last chunk
+        raise SolverError(f"writing {output} failed: {exc}") from None
     if status_error is not None:
         raise status_error
     if interrupted:

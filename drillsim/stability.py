@@ -36,8 +36,26 @@ def step_limit(bundle, hook_mass: float, drill_line_stiffness: float,
                material_damping_ratio: float) -> StepLimit:
     mass = np.concatenate([[hook_mass], bundle.mass])
     k = np.concatenate([[drill_line_stiffness], bundle.k_axial])
-    w_ax = highest_angular_frequency(mass, k)
-    w_t = highest_angular_frequency(bundle.inertia, bundle.k_torsion)
+    # masses and stiffnesses far apart (each valid alone) overflow k/m or stall LAPACK
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+        try:
+            w_ax = highest_angular_frequency(mass, k)
+        except ValueError as exc:  # LinAlgError included
+            raise ValueError(
+                f"the highest axial natural frequency cannot be computed ({exc}); check "
+                "rig.hook_mass, rig.drill_line_stiffness and the string's linear_mass, od, "
+                "id and material (a mass too small or a stiffness too large)") from None
+        try:
+            w_t = highest_angular_frequency(bundle.inertia, bundle.k_torsion)
+        except ValueError as exc:
+            raise ValueError(
+                f"the highest torsional natural frequency cannot be computed ({exc}); check "
+                "the string's linear_mass, od, id and material (an inertia too small or a "
+                "stiffness too large)") from None
+    if not (math.isfinite(w_ax) and math.isfinite(w_t)):
+        raise ValueError(
+            f"the highest natural frequency is not finite (axial {w_ax:.6g} rad/s, "
+            f"torsional {w_t:.6g} rad/s); check the string's masses and stiffnesses")
     # a spring damper c = 2 zeta sqrt(k m) damps the highest chain mode with at most 2 zeta
     zeta = min(2.0 * material_damping_ratio, 1.0)
     factor = math.sqrt(1.0 + zeta * zeta) - zeta

@@ -493,13 +493,21 @@ def _check_keys(obj, allowed: Sequence[str], where: str) -> None:
             raise ValueError(f"{where}: unknown key(s) {unknown}; allowed {list(allowed)}")
 
 
-def _arc_fractions(length: float, max_spacing: float) -> np.ndarray:
+MAX_ARC_STATIONS = 100_000  # 3000 km of build or turn at 30 m: beyond any well
+
+
+def _arc_fractions(length: float, max_spacing: float, where: str = "section") -> np.ndarray:
     """Fractions (0, 1] of a section of `length` (m) at stations no more than max_spacing apart.
 
     n = ceil(L / max_spacing), f_k = k / n, k = 1..n
     """
+    ratio = length / max_spacing
+    if not ratio <= MAX_ARC_STATIONS:  # also when not finite
+        raise ValueError(
+            f"{where}: the section is {length:.6g} m long, more than any well "
+            f"({MAX_ARC_STATIONS * max_spacing:.6g} m); check its rate and target or length")
     # n = ceil(L / max_spacing)
-    n = max(1, math.ceil(length / max_spacing - 1e-9))
+    n = max(1, math.ceil(ratio - 1e-9))
     return np.arange(1, n + 1, dtype=np.float64) / n
 
 
@@ -553,7 +561,7 @@ def _build_stations(spec, md, inc, azi, where, max_spacing):
                 f"{azi:g} deg at inclination {inc:g} deg; add a turn section first"
             )
         azi = plane
-    f = _arc_fractions(length, max_spacing)
+    f = _arc_fractions(length, max_spacing, where)
     # I(s) = I0 + rate (s - s0) / 30 m
     inc_k = inc + (target - inc) * f
     inc_k[-1] = target
@@ -587,7 +595,7 @@ def _turn_stations(spec, md, inc, azi, where, max_spacing):
         ahead = float(wrap_azimuth_deg(target - azi))
         change = ahead if rate > 0.0 else (ahead - 360.0 if ahead > 0.0 else 0.0)
         length = _section_length(change, rate, where, "azimuth")
-    f = _arc_fractions(length, max_spacing)
+    f = _arc_fractions(length, max_spacing, where)
     # A(s) = A0 + rate (s - s0) / 30 m
     azi_k = wrap_azimuth_deg(azi + change * f)
     return md + length * f, np.full(f.size, inc), azi_k

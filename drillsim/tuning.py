@@ -52,7 +52,7 @@ import numba
 import numpy as np
 
 from drillsim.errors import FieldDataError
-from drillsim.fielddata import FieldData
+from drillsim.fielddata import CANONICAL, FieldData
 from drillsim.params import build_bundle, hole_depth, section_friction
 from drillsim.segments import SegmentBundle
 from drillsim.torque_drag import _normal_integral_linear_T, _segment_step
@@ -78,6 +78,9 @@ HUBER_SCALE = 1.5  # Huber threshold in units of sigma_c
 NOT_IDENTIFIABLE_STDERR = 1.0  # a friction factor with a larger a-priori stderr is held
 PARAM_UNITS = {"mu_cased": "", "mu_open": "", "mu": "", "block_weight": "N",
                "bit_torque_coefficient": "", "torque_offset": "N m"}
+# a force, torque or bit diameter beyond these (about 100 000 t, 100 MN m, 10 m) is a data
+# or unit error; the fit's squared residuals would overflow
+PLAUSIBLE = {"force": (1e9, "N"), "torque": (1e8, "N m"), "length": (10.0, "m")}
 
 
 # ------------------------------------------------------------------------ string at depth
@@ -307,6 +310,17 @@ def select_observations(data: FieldData, *, depth_range=None, min_rpm: float = 1
             f"{data.path}: the drilling-log channel(s) {drilling} need the weight on bit: "
             f"expected a wob_kN (or wob_klbf, wob_lbf, wob_N) column; columns found: "
             f"{', '.join(data.headers)} (or map one with --column wob=HEADER:UNIT)")
+
+    for name in available + (["wob"] if drilling else []) + (
+            ["bit_diameter"] if drilling and data.has("bit_diameter") else []):
+        limit, unit = PLAUSIBLE[CANONICAL[name]]
+        bad = np.abs(data.values[name]) > limit
+        if bad.any():
+            r = int(np.flatnonzero(bad)[0])
+            raise FieldDataError(
+                f"{data.path} line {int(data.lines[r])}, column {data.describe(name)}: "
+                f"{data.values[name][r]:.6g} {unit} is not a plausible {name.replace('_', ' ')} "
+                f"(more than {limit:g} {unit}); check the value and the unit")
 
     def stale(name):
         if stale_run and data.has(name):

@@ -94,6 +94,11 @@ def to_plan_unit(value: object, kind: str) -> float:
     if isinstance(value, (int, float)):
         result = float(value)
     elif isinstance(value, str):
+        if "," in value:  # pint drops the comma: '1,5 m' would be read as 15 m
+            raise UnitParseError(
+                f"cannot read {value!r} as {_article(kind)}: use a decimal point, not a "
+                f"comma; use {example}"
+            )
         text = _PER_NUMBER.sub(lambda m: f"/({m.group(1)} {m.group(2)})", value.strip())
         ureg = registry()
         try:
@@ -102,19 +107,21 @@ def to_plan_unit(value: object, kind: str) -> float:
             raise UnitParseError(
                 f"cannot read {value!r} as {_article(kind)}: {exc}; use {example}"
             ) from None
-        if not isinstance(quantity, pint.Quantity):
-            result = float(quantity)
-        elif quantity.dimensionless and not ureg.Quantity(1, unit).dimensionless:
-            # a bare number given as a string, e.g. "0.2": read in the plan unit
-            result = float(quantity.to("dimensionless").magnitude)
-        else:
-            try:
+        try:
+            if not isinstance(quantity, pint.Quantity):
+                result = float(quantity)
+            elif quantity.dimensionless and not ureg.Quantity(1, unit).dimensionless:
+                # a bare number given as a string, e.g. "0.2": read in the plan unit
+                result = float(quantity.to("dimensionless").magnitude)
+            else:
                 result = float(quantity.to(unit).magnitude) * _PLAN_SCALE.get(kind, 1.0)
-            except pint.DimensionalityError:
-                raise UnitParseError(
-                    f"{value!r} has the wrong dimension for {_article(kind)} "
-                    f"({quantity.dimensionality}); use {example}"
-                ) from None
+        except pint.DimensionalityError:
+            raise UnitParseError(
+                f"{value!r} has the wrong dimension for {_article(kind)} "
+                f"({quantity.dimensionality}); use {example}"
+            ) from None
+        except OverflowError:  # an integer beyond float range, e.g. '10**400 m'
+            raise UnitParseError(f"{value!r} is too large to be a number") from None
     else:
         raise UnitParseError(f"expected {_article(kind)} ({example}), got {value!r}")
     if not math.isfinite(result):
