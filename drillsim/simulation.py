@@ -228,7 +228,9 @@ def _run(loaded, output: Path, progress, duration, stop: _StopSignals) -> RunRes
     mech0 = float(first.energy[0, -1])
     wall0 = _time.perf_counter()
     done = 0
-    chunk_samples = max(1, min(200, n_total))
+    # the first chunk is one sample, then sized from its wall time: a plan that needs an
+    # absurd number of steps per sample still answers SIGINT/SIGTERM after one sample
+    chunk_samples = 1
     last_energy = first.energy[0]
     status_error: SolverError | None = None
     try:
