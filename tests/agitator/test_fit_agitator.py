@@ -13,13 +13,13 @@ import numpy as np
 import pytest
 import yaml
 from scipy import stats
-from typer.testing import CliRunner
 
 from drillsim.agitator_fit import BenchData, fit_agitator, read_bench
 from drillsim.cli import app
 from drillsim.cli_agitator import COMMAND_NAME, register
 from drillsim.config.schema import Agitator
 from drillsim.errors import FieldDataError
+from tests.cli_runner import invoke_cli
 
 register(app)  # no-op once cli.py registers the command itself
 
@@ -63,14 +63,8 @@ def write_csv(path: Path, header: list[str], rows: list[list]) -> Path:
 
 
 def invoke(*args, code: int = 0):
-    result = CliRunner().invoke(app, [str(a) for a in args])
-    assert result.exception is None or isinstance(result.exception, SystemExit), (
-        f"{args}: {type(result.exception).__name__}: {result.exception}")
-    assert result.exit_code == code, (
-        f"{args}: exit {result.exit_code}, expected {code}\nstdout: {result.stdout}\n"
-        f"stderr: {result.stderr}")
-    assert "Traceback" not in result.stderr
-    return result
+    """Run `drillsim ARGS` in-process (tests/cli_runner.py)."""
+    return invoke_cli(args, code)
 
 
 # --------------------------------------------------------------------------- recovery

@@ -17,6 +17,7 @@ import typer.main
 from typer.testing import CliRunner
 
 from drillsim.cli import app
+from tests.cli_runner import invoke_cli
 
 ROOT = Path(__file__).resolve().parents[2]
 CONFIGS = ROOT / "configs"
@@ -40,17 +41,9 @@ SUMMARY_KEYS = {
 }
 
 
-def invoke(*args: str, code: int = 0):
-    """Run the app in-process; check the exit code and that nothing escaped as an
-    exception (a traceback)."""
-    result = CliRunner().invoke(app, [str(a) for a in args])
-    assert result.exception is None or isinstance(result.exception, SystemExit), (
-        f"{args}: {type(result.exception).__name__}: {result.exception}\n{result.stderr}")
-    assert result.exit_code == code, (
-        f"{args}: exit {result.exit_code}, expected {code}\nstdout: {result.stdout}\n"
-        f"stderr: {result.stderr}")
-    assert "Traceback" not in result.stderr
-    return result
+def invoke(*args, code: int = 0):
+    """Run `drillsim ARGS` in-process (tests/cli_runner.py)."""
+    return invoke_cli(args, code)
 
 
 def json_of(result) -> dict:

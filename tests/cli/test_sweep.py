@@ -20,11 +20,11 @@ from pathlib import Path
 import h5py
 import pytest
 import yaml
-from typer.testing import CliRunner
 
 from drillsim import sweep as sw
 from drillsim.cli import app
 from drillsim.cli_sweep import register
+from tests.cli_runner import invoke_cli
 
 register(app)  # until drillsim.cli registers it itself (a second call does nothing)
 
@@ -49,14 +49,8 @@ NAMES = [
 
 
 def invoke(*args, code: int = 0):
-    result = CliRunner().invoke(app, [str(a) for a in args])
-    assert result.exception is None or isinstance(result.exception, SystemExit), (
-        f"{args}: {type(result.exception).__name__}: {result.exception}\n{result.stderr}")
-    assert result.exit_code == code, (
-        f"{args}: exit {result.exit_code}, expected {code}\nstdout: {result.stdout}\n"
-        f"stderr: {result.stderr}")
-    assert "Traceback" not in result.stderr
-    return result
+    """Run `drillsim ARGS` in-process (tests/cli_runner.py)."""
+    return invoke_cli(args, code)
 
 
 def run_cli(*args, code: int = 0, env: dict | None = None, timeout: float = 180):

@@ -5,10 +5,9 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-from typer.testing import CliRunner
-
 from drillsim.cli import app
 from drillsim.cli_tune import COMMAND_NAME, register
+from tests.cli_runner import invoke_cli
 
 register(app)  # no-op once cli.py registers the command itself
 
@@ -30,13 +29,5 @@ def shared_fielddata() -> Path:
 
 
 def invoke(*args, code: int = 0):
-    """Run `drillsim tune-friction ARGS` in-process; check the exit code and that no
-    exception escaped (a traceback)."""
-    result = CliRunner().invoke(app, [COMMAND_NAME] + [str(a) for a in args])
-    assert result.exception is None or isinstance(result.exception, SystemExit), (
-        f"{args}: {type(result.exception).__name__}: {result.exception}\n{result.stderr}")
-    assert result.exit_code == code, (
-        f"{args}: exit {result.exit_code}, expected {code}\nstdout: {result.stdout}\n"
-        f"stderr: {result.stderr}")
-    assert "Traceback" not in result.stderr
-    return result
+    """Run `drillsim tune-friction ARGS` in-process (tests/cli_runner.py)."""
+    return invoke_cli([COMMAND_NAME, *args], code)
