@@ -1,0 +1,77 @@
+"""The golden-output cases: short runs of every shipped plan and of the options that
+select a different code path (modes, top-drive controls, bit models, coupling, LSODA).
+
+`scripts/make_golden.py` writes `tests/golden/<name>.h5` from them; `test_golden.py`
+re-runs each and requires every dataset to be identical to the last bit. A refactor
+must leave them unchanged; a physics change regenerates them in its own commit, with a
+CHANGELOG line that says what moved and by how much.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+CONFIGS = ROOT / "configs"
+GOLDEN = Path(__file__).resolve().parent
+
+# short runs: a 0.5 s start-up ramp, 3 s simulated, a sample every 0.1 s
+SHORT = ["operation.ramp_time=0.5", "simulation.output.interval=0.1"]
+DURATION = 3.0
+LSODA_DURATION = 0.4
+
+HW = "horizontal_well.yaml"
+CASES: dict[str, tuple[str, list[str], float]] = {
+    "hw_rotating": (HW, [], DURATION),
+    "hw_drilling": (HW, ["operation.mode=drilling"], DURATION),
+    "hw_sliding": (HW, ["operation.mode=sliding"], DURATION),
+    "hw_pick_up": (HW, ["operation.mode=pick_up"], DURATION),
+    "hw_slack_off": (HW, ["operation.mode=slack_off"], DURATION),
+    "hw_pi": (HW, ["top_drive.control=pi"], DURATION),
+    "hw_soft_torque": (HW, ["top_drive.control=soft_torque", "operation.mode=drilling"],
+                       DURATION),
+    "hw_prescribed": (HW, ["top_drive.model=prescribed"], DURATION),
+    "hw_independent": (HW, ["simulation.friction_coupling=independent",
+                            "operation.mode=drilling"], DURATION),
+    "hw_tension_above": (HW, ["simulation.normal_force_tension=above"], DURATION),
+    "hw_detournay": (HW, ["bit_rock.model=detournay", "operation.mode=drilling"], DURATION),
+    "hw_spring": (HW, ["bit_rock.model=spring", "operation.mode=drilling"], DURATION),
+    "rotary_rotating": ("horizontal_well_rotary.yaml", [], DURATION),
+    "rotary_drilling": ("horizontal_well_rotary.yaml", ["operation.mode=drilling"], DURATION),
+    "vertical": ("vertical_well.yaml", [], DURATION),
+    "build_and_hold": ("build_and_hold_well.yaml", [], DURATION),
+    "twin": ("twin_well.yaml", [], DURATION),
+    "volve_f9a": ("volve_f9a.yaml", [], DURATION),
+    "lsoda_rotary": ("horizontal_well_rotary.yaml", ["simulation.integrator.method=lsoda"],
+                     LSODA_DURATION),
+    "lsoda_drilling": (HW, ["simulation.integrator.method=lsoda", "operation.mode=drilling",
+                            "top_drive.control=soft_torque"], LSODA_DURATION),
+    "lsoda_detournay": ("horizontal_well_rotary.yaml",
+                        ["simulation.integrator.method=lsoda", "operation.mode=drilling",
+                         "bit_rock.model=detournay", "top_drive.control=pi"], LSODA_DURATION),
+}
+
+NEEDS_SHARED = {"volve_f9a"}
+
+
+def run_case(name: str, output: Path):
+    """Run one case into `output` (overwritten)."""
+    from drillsim.config.loader import load_plan
+    from drillsim.simulation import run
+
+    plan, overrides, duration = CASES[name]
+    loaded = load_plan(CONFIGS / plan, SHORT + overrides)
+    return run(loaded, output, overwrite=True, duration=duration)
+
+
+def datasets(path: Path) -> dict:
+    """Every dataset of an HDF5 file by its path, as numpy arrays."""
+    import h5py
+
+    found = {}
+    with h5py.File(path, "r") as f:
+        def visit(name, obj):
+            if isinstance(obj, h5py.Dataset):
+                found[name] = obj[()]
+        f.visititems(visit)
+    return found

@@ -1,0 +1,34 @@
+"""Refactors change no result: every golden case re-runs to identical datasets.
+
+The comparison is exact (bit for bit, NaN equal to NaN), because the stick-slip
+dynamics amplify any rounding difference and a restructuring that keeps the
+arithmetic keeps every bit. A failure names the dataset and the largest difference.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from tests.golden.cases import CASES, GOLDEN, NEEDS_SHARED, datasets, run_case
+from tests.shared_data import shared_fielddata_or_skip
+
+
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_golden_output_is_unchanged(name, tmp_path):
+    if name in NEEDS_SHARED:
+        shared_fielddata_or_skip()
+    reference = GOLDEN / f"{name}.h5"
+    assert reference.exists(), f"no golden file {reference}: run scripts/make_golden.py {name}"
+    result = run_case(name, tmp_path / "run.h5")
+    assert result.complete
+    expected = datasets(reference)
+    got = datasets(tmp_path / "run.h5")
+    assert sorted(got) == sorted(expected)
+    for key, want in expected.items():
+        have = got[key]
+        assert have.shape == want.shape, f"{name}:{key} shape {have.shape} != {want.shape}"
+        if np.array_equal(have, want, equal_nan=have.dtype.kind == "f"):
+            continue
+        diff = np.nanmax(np.abs(have.astype(float) - want.astype(float)))
+        pytest.fail(f"{name}:{key} differs from the golden output (max |diff| {diff:.3e})")
