@@ -1,21 +1,66 @@
-"""Plain-Python entry points that the CLI calls (STYLE.md item 1, top of the middle layer).
+"""The plain-Python face of drillsim: one function per command (STYLE.md items 1 and 17).
 
-Each takes a LoadedPlan (drillsim.config.loader.load_plan) and returns plain data.
+Every `drillsim` command is a thin call into this module, so a notebook and a shell get
+the same results and the same messages. Documented with an example in docs/api.md.
+
+- Arguments are plain values: paths (str or Path), numbers in SI, or strings with units
+  where the command line takes them ('60 kN'), and lists of ``PATH=VALUE`` overrides
+  (the CLI's ``--set``). A plan is a path or a LoadedPlan (`load`).
+- Returns are dicts (the command's ``--json`` object) or small result dataclasses whose
+  `as_dict()` is that object.
+- Failures raise DrillsimError subclasses, each with its `exit_code`. A message about an
+  argument names it as the command line spells it (``--wob``, ``--loss``), since the CLI
+  passes the message on unchanged. Nothing here prints, exits or installs a signal
+  handler (a run does handle SIGINT/SIGTERM while it runs: drillsim.simulation).
+
+The heavy parts (simulation, fitting, batch runs) are imported where they are used, so
+importing this module, and `drillsim --help`, stay quick.
 """
 
 from __future__ import annotations
 
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING
+
 import numpy as np
 
-from drillsim.errors import ConfigError, Problem
+from drillsim.config.loader import LoadedPlan, load_plan, load_plan_text
+from drillsim.errors import ConfigError, FieldDataError, OutputError, Problem
 from drillsim.modes import axial_frequencies, torsional_frequencies
 from drillsim.params import build_bundle, hole_depth
 from drillsim.stability import step_limit
-from drillsim.torque_drag import torque_drag
+from drillsim.torque_drag import torque_drag as soft_string_torque_drag
 from drillsim.trajectory import trajectory_from_config
+from drillsim.units import UnitParseError, to_plan_unit
+
+if TYPE_CHECKING:
+    from drillsim.agitator_fit import AgitatorFit
+    from drillsim.simulation import RunResult
+    from drillsim.sweep import CaseRow, Study, StudyReport
+
+PlanLike = str | Path | LoadedPlan
 
 
-def _bundle(loaded):
+# =========================================================================== plans
+def load(plan: PlanLike, overrides: Sequence[str] | None = None) -> LoadedPlan:
+    """The validated plan at path `plan` with ``PATH=VALUE`` `overrides` applied.
+
+    A LoadedPlan is returned as it is, or, with overrides, loaded again from its text
+    with its own overrides followed by these. Raises ConfigError (exit code 2) listing
+    every problem with its dotted path and line.
+    """
+    extra = [str(o) for o in (overrides or [])]
+    if isinstance(plan, LoadedPlan):
+        if not extra:
+            return plan
+        return load_plan_text(plan.text, plan.base_dir, str(plan.path), [*plan.overrides, *extra])
+    return load_plan(plan, extra)
+
+
+def _bundle(loaded: LoadedPlan):
     plan = loaded.plan
     try:
         trajectory = trajectory_from_config(plan.trajectory, loaded.base_dir)
@@ -25,8 +70,13 @@ def _bundle(loaded):
     return trajectory, bundle
 
 
-def validate(loaded) -> dict:
-    """Derived quantities of a plan (PRODUCT.md `drillsim validate`).
+def validate(plan: PlanLike, overrides: Sequence[str] | None = None) -> dict:
+    """Derived quantities of a plan (PRODUCT.md `drillsim validate`), SI units.
+
+    Keys: name, hole_depth_md, tvd/north/east_at_hole_depth, max_dogleg_severity
+    (deg/30 m), bit_depth, string_length, n_segments, string_weight_air/_buoyed,
+    static_hookload, natural_frequencies_axial/_torsional (Hz, lowest five),
+    stable_time_step, default_time_step.
 
     Builds the dynamic model too, so inputs that validate field by field but cannot run
     (a motor without flow, an unreachable WOB set point, a top drive without an operating
@@ -34,6 +84,7 @@ def validate(loaded) -> dict:
     """
     from drillsim.model import build_model
 
+    loaded = load(plan, overrides)
     plan = loaded.plan
     trajectory, bundle = _bundle(loaded)
     try:
@@ -49,7 +100,7 @@ def validate(loaded) -> dict:
         torsional = torsional_frequencies(bundle, 5).tolist()
     except ValueError as exc:  # a string whose modes cannot be computed (as at `run`)
         raise ConfigError([Problem("string", str(exc))], str(loaded.path)) from None
-    static = torque_drag(bundle, block_weight=plan.rig.block_weight)
+    static = soft_string_torque_drag(bundle, block_weight=plan.rig.block_weight)
     return {
         "name": plan.name,
         "hole_depth_md": depth,
@@ -70,21 +121,392 @@ def validate(loaded) -> dict:
     }
 
 
-def torque_and_drag(loaded, wob: float = 0.0, tob: float = 0.0) -> dict:
-    """Static soft-string torque and drag (PRODUCT.md `drillsim torque-drag`)."""
-    plan = loaded.plan
+def torque_drag(plan: PlanLike, overrides: Sequence[str] | None = None, *,
+                wob: float | str = 0.0, tob: float | str = 0.0) -> dict:
+    """Static soft-string torque and drag (PRODUCT.md `drillsim torque-drag`), SI units.
+
+    `wob` (N) and `tob` (N m) are the weight and torque on bit of the on-bottom case,
+    numbers or strings with units ('60 kN', '3 kN*m'). Keys: pick_up_hookload,
+    slack_off_hookload, rotating_hookload, off_bottom_torque, wob, tob, and along the
+    string md, axial_force_pick_up, axial_force_slack_off, axial_force_rotating,
+    torque_rotating (lists, top to bottom).
+    """
+    try:
+        wob_n = to_plan_unit(wob, "force")
+        tob_nm = to_plan_unit(tob, "torque")
+    except UnitParseError as exc:
+        raise ConfigError([Problem("--wob/--tob", str(exc))]) from None
+    loaded = load(plan, overrides)
     _, bundle = _bundle(loaded)
-    r = torque_drag(bundle, wob=wob, tob=tob, block_weight=plan.rig.block_weight)
+    r = soft_string_torque_drag(bundle, wob=wob_n, tob=tob_nm,
+                                block_weight=loaded.plan.rig.block_weight)
     return {
         "pick_up_hookload": float(r.pick_up_hookload),
         "slack_off_hookload": float(r.slack_off_hookload),
         "rotating_hookload": float(r.rotating_hookload),
         "off_bottom_torque": float(r.off_bottom_torque),
-        "wob": wob,
-        "tob": tob,
+        "wob": wob_n,
+        "tob": tob_nm,
         "md": r.md.tolist(),
         "axial_force_pick_up": r.axial_force_pick_up.tolist(),
         "axial_force_slack_off": r.axial_force_slack_off.tolist(),
         "axial_force_rotating": r.axial_force_rotating.tolist(),
         "torque_rotating": r.torque_rotating.tolist(),
     }
+
+
+def torque_and_drag(loaded: PlanLike, wob: float | str = 0.0, tob: float | str = 0.0) -> dict:
+    """The former name of `torque_drag` (kept for existing callers)."""
+    return torque_drag(loaded, wob=wob, tob=tob)
+
+
+# =========================================================================== runs
+@dataclass
+class RunReport:
+    """A finished run: the simulation's RunResult and the summary of its file."""
+
+    result: RunResult  # path, complete, simulated_time, wall_time, dt, n_nodes, energy
+    summary: dict  # as `summary(path)`
+
+    def as_dict(self) -> dict:
+        """The `drillsim run --json` object: the summary, then output, n_nodes, dt."""
+        data = dict(self.summary)
+        data["output"] = str(self.result.path)
+        data["n_nodes"] = self.result.n_nodes
+        data["dt"] = self.result.dt
+        return data
+
+
+def run(plan: PlanLike, output: Path | str, overrides: Sequence[str] | None = None, *,
+        duration: float | str | None = None, overwrite: bool = False,
+        progress: Callable[[float, float], None] | None = None) -> RunReport:
+    """Simulate the plan and write its HDF5 time histories to `output` (PRODUCT.md
+    `drillsim run`); return the result and the summary of the second half.
+
+    `duration` (s, or a string with units) replaces simulation.duration; `overwrite`
+    replaces an existing file (OutputError otherwise); `progress(t, duration)` is called
+    between output chunks. Raises SolverError (exit code 3) when the state becomes
+    non-finite and SimulationInterrupted (130) on SIGINT/SIGTERM, the file kept readable
+    and marked incomplete in both cases.
+    """
+    from drillsim import simulation
+
+    extra = list(overrides or [])
+    if duration is not None:
+        extra.append(f"simulation.duration={duration}")
+    loaded = load(plan, extra)
+    result = simulation.run(loaded, Path(output), overwrite=overwrite, progress=progress)
+    return RunReport(result, summary(result.path))
+
+
+def summary(run_file: Path | str, start: float | None = None) -> dict:
+    """Key metrics of a run file over [start, end] (default: the second half), SI units
+    (PRODUCT.md "Summary metrics"). RunFileError (exit code 2) for a file that is not a
+    drillsim run."""
+    from drillsim.summary import summarize
+
+    return summarize(run_file, start)
+
+
+def plot(run_file: Path | str, output: Path | str | None = None) -> Path:
+    """The standard figure of a run (PRODUCT.md `drillsim plot`), by default RUN.png next
+    to the run file; returns the path written."""
+    from drillsim.plot import plot_run
+
+    run_file = Path(run_file)
+    return plot_run(run_file, output if output is not None else run_file.with_suffix(".png"))
+
+
+def _check_plot_folder(figure: Path | str | None) -> None:
+    """Refuse a --plot path in a missing folder before any work is done."""
+    if figure is None:
+        return
+    figure = Path(figure)
+    parent = figure.parent if str(figure.parent) else Path(".")
+    if not parent.is_dir():
+        raise OutputError(f"--plot {figure}: folder {parent} does not exist")
+
+
+# =========================================================================== friction
+def _is_number(value: object) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
+
+
+def _fit_or_force(value: str | float, name: str) -> str | float:
+    """'fit' or a force (a number in N, or a string with units)."""
+    if isinstance(value, str) and value.strip().lower() == "fit":
+        return "fit"
+    try:
+        return to_plan_unit(value, "force")
+    except UnitParseError as exc:
+        raise FieldDataError(f"--{name} {value!r}: expected 'fit' or a force ({exc})") from None
+
+
+def _fit_or_friction_factor(value: str | float, name: str, allow_same: bool) -> str | float:
+    """'fit', 'same' (when allowed) or a friction factor in [0, 2]."""
+    if _is_number(value):
+        x = float(value)
+    else:
+        v = str(value).strip().lower()
+        if v == "fit" or (allow_same and v == "same"):
+            return v
+        try:
+            x = float(v)
+        except ValueError:
+            extra = ", 'same' (one friction factor for cased and open hole)" if allow_same else ""
+            raise FieldDataError(f"--{name} {value!r}: expected 'fit'{extra} or a "
+                                 "number") from None
+    if not (0.0 <= x <= 2.0):
+        raise FieldDataError(f"--{name} {value!r}: a friction factor must be in [0, 2]")
+    return x
+
+
+def _fit_or_coefficient(value: str | float) -> str | float:
+    """The bit torque coefficient: 'fit' or a number >= 0."""
+    if isinstance(value, str) and value.strip().lower() == "fit":
+        return "fit"
+    try:
+        x = float(value)
+    except ValueError:
+        raise FieldDataError(f"--bit-torque-coefficient {value!r}: expected 'fit' or a "
+                             "number") from None
+    if not x >= 0:
+        raise FieldDataError("--bit-torque-coefficient must be >= 0")
+    return x
+
+
+def _torque_offset(value: str | float) -> str | float:
+    """'fit', 'auto' or a torque (a number in N m, or a string with units)."""
+    if isinstance(value, str) and value.strip().lower() in ("fit", "auto"):
+        return value.strip().lower()
+    try:
+        return to_plan_unit(value, "torque")
+    except UnitParseError as exc:
+        raise FieldDataError(f"--torque-offset {value!r}: expected 'fit' or a torque "
+                             f"({exc})") from None
+
+
+def _sigma(items: Sequence[str] | dict[str, float | str]) -> dict[str, float]:
+    """Channel noise: ``CHANNEL=VALUE`` strings or {channel: value}, to N or N m each."""
+    from drillsim.tuning import CHANNELS, HOOKLOAD_CHANNELS
+
+    if isinstance(items, dict):
+        items = [(name, value) for name, value in items.items()]
+    out = {}
+    for item in items:
+        if isinstance(item, tuple):
+            name, value = item
+            text = f"{name}={value}"
+        else:
+            text = item
+            if "=" not in text:
+                raise FieldDataError(f"--sigma {text!r}: expected CHANNEL=VALUE, e.g. "
+                                     "--sigma pick_up_hookload='5 kN'")
+            name, value = (t.strip() for t in text.split("=", 1))
+        if name not in CHANNELS:
+            raise FieldDataError(f"--sigma {text!r}: unknown channel {name!r}; channels are "
+                                 + ", ".join(CHANNELS))
+        kind = "force" if name in HOOKLOAD_CHANNELS else "torque"
+        try:
+            out[name] = to_plan_unit(value, kind)
+        except UnitParseError as exc:
+            raise FieldDataError(f"--sigma {text!r}: {exc}") from None
+        if not out[name] > 0:
+            raise FieldDataError(f"--sigma {text!r}: must be > 0")
+    return out
+
+
+def _depth_range(value: str | Sequence[float] | None, option: str):
+    """'LO:HI' (either side may be empty) or a (lo, hi) pair, m."""
+    from drillsim.tuning import parse_range
+
+    if value is not None and not isinstance(value, str):
+        lo, hi = value
+        value = f"{'' if lo is None else lo}:{'' if hi is None else hi}"
+    return parse_range(value, option)
+
+
+def tune_friction(plan: PlanLike, field_file: Path | str,
+                  overrides: Sequence[str] | None = None, *,
+                  columns: Sequence[str] | None = None,
+                  mu_cased: str | float = "fit", mu_open: str | float = "fit",
+                  block_weight: str | float = "fit",
+                  bit_torque_coefficient: str | float = "fit",
+                  torque_offset: str | float = "auto",
+                  depth_range: str | Sequence[float] | None = None,
+                  validate_range: str | Sequence[float] | None = None,
+                  channels: str | Sequence[str] | None = None,
+                  min_rpm: float = 10.0, min_wob: str | float = 0.0, stale_run: int = 5,
+                  loss: str = "huber",
+                  sigma: Sequence[str] | dict[str, float | str] | None = None,
+                  segment_length: float | None = None, confirm: bool = False,
+                  confirm_depths: int = 3, plot: Path | str | None = None) -> dict:
+    """Fit the friction factors and nuisance parameters to field data (PRODUCT.md
+    `drillsim tune-friction`, MODEL.md 8); return the `--json` report (SI units).
+
+    Each argument is the option of the same name: `columns` ``CANONICAL=HEADER[:UNIT]``
+    maps; `mu_cased` 'fit', 'same' or a value; `mu_open`, `bit_torque_coefficient`
+    'fit' or a value; `block_weight` 'fit' or a force; `torque_offset` 'auto', 'fit'
+    or a torque; `depth_range`, `validate_range` 'LO:HI' or (lo, hi) in m; `channels`
+    a list or 'a,b'; `sigma` ``CHANNEL=VALUE`` strings or {channel: value}; `plot` a
+    figure to write (report["plot"]). The report's warnings, notes and converged /
+    message say what a reader should know. FieldDataError / ConfigError (exit code 2)
+    for unusable input.
+    """
+    from drillsim import tuning
+    from drillsim.fielddata import read_field_data
+
+    if loss not in ("huber", "linear"):
+        raise FieldDataError(f"--loss {loss!r}: use 'huber' or 'linear'")
+    if stale_run < 0:
+        raise FieldDataError("--stale-run must be >= 0")
+    if confirm_depths < 1:
+        raise FieldDataError("--confirm-depths must be >= 1")
+    if segment_length is not None and not segment_length > 0:
+        raise FieldDataError("--segment-length must be > 0 m")
+    try:
+        min_wob_n = to_plan_unit(min_wob, "force")
+    except UnitParseError as exc:
+        raise FieldDataError(f"--min-wob {min_wob!r}: {exc}") from None
+    _check_plot_folder(plot)
+    options = tuning.FitOptions(
+        mu_cased=_fit_or_friction_factor(mu_cased, "mu-cased", True),
+        mu_open=_fit_or_friction_factor(mu_open, "mu-open", False),
+        block_weight=_fit_or_force(block_weight, "block-weight"),
+        bit_torque_coefficient=_fit_or_coefficient(bit_torque_coefficient),
+        torque_offset=_torque_offset(torque_offset),
+        loss=loss, sigma=_sigma(sigma or []))
+    if isinstance(channels, str):
+        channels = [c.strip() for c in channels.split(",") if c.strip()]
+    chosen = list(channels) if channels else None
+    loaded = load(plan, overrides)
+    try:
+        trajectory = trajectory_from_config(loaded.plan.trajectory, loaded.base_dir)
+    except ValueError as exc:
+        raise ConfigError([Problem("trajectory", str(exc))], str(loaded.path)) from None
+    data = read_field_data(field_file, list(columns or []))
+    outcome = tuning.tune(
+        loaded.plan, trajectory, data, options,
+        depth_range=_depth_range(depth_range, "--depth-range"),
+        validate_range=_depth_range(validate_range, "--validate-range"),
+        min_rpm=min_rpm, min_wob=min_wob_n, stale_run=stale_run, channels=chosen,
+        segment_length=segment_length)
+    report = tuning.result_dict(outcome)
+    if confirm:
+        report["confirm"] = tuning.confirm(outcome, confirm_depths)
+    written = tuning.plot(outcome, plot) if plot is not None else None
+    report["plot"] = None if written is None else str(written)
+    report["plan"] = str(loaded.path)
+    report["field_data"] = str(data.path)
+    report["columns"] = {k: {"header": s.header, "unit": s.unit}
+                         for k, s in data.columns.items()}
+    return report
+
+
+# =========================================================================== agitator
+@dataclass
+class AgitatorReport:
+    """The fitted agitator flow laws and the figure written, if any."""
+
+    fit: AgitatorFit  # estimates, standard errors, residuals, yaml_snippet(), warnings
+    plot: Path | None = None
+
+    def as_dict(self) -> dict:
+        """The `drillsim fit-agitator --json` object (SI units)."""
+        data = self.fit.as_dict()
+        data["plot"] = None if self.plot is None else str(self.plot)
+        return data
+
+
+def fit_agitator(test_file: Path | str, *, offset: bool = False, noise: str = "relative",
+                 plot: Path | str | None = None) -> AgitatorReport:
+    """Fit f = c_f Q and F_a = c_F Q^2 (and dp = c_p Q^2 with a pressure column) to an
+    agitator bench test (PRODUCT.md `drillsim fit-agitator`, MODEL.md 7.2).
+
+    `offset` also fits f = f_0 + c_f Q; `noise` 'relative' or 'absolute' is the error
+    model; `plot` a figure to write. FieldDataError (exit code 2) for an unusable file.
+    """
+    from drillsim import agitator_fit
+
+    if noise not in agitator_fit.NOISE_MODELS:
+        raise FieldDataError(f"--noise {noise!r}: use one of "
+                             f"{', '.join(agitator_fit.NOISE_MODELS)}")
+    _check_plot_folder(plot)
+    fit = agitator_fit.fit_agitator(agitator_fit.read_bench(test_file), offset=offset,
+                                    noise=noise)
+    written = agitator_fit.plot_fit(fit, plot) if plot is not None else None
+    return AgitatorReport(fit, written)
+
+
+# =========================================================================== sweeps
+@dataclass
+class SweepReport:
+    """A study that ran (or stopped): the study, each case's row, the wall time."""
+
+    study: Study
+    report: StudyReport  # summary (CSV path), parquet, rows, interrupted
+    wall_time: float  # s
+
+    @property
+    def rows(self) -> list[CaseRow]:
+        return self.report.rows
+
+    @property
+    def failed(self) -> list[CaseRow]:
+        return self.report.failed
+
+    @property
+    def interrupted(self) -> bool:
+        return self.report.interrupted
+
+    def as_dict(self) -> dict:
+        """The `drillsim sweep --json` object."""
+        report = self.report
+        return {
+            "study": str(self.study.path),
+            "output": str(self.study.output),
+            "summary": str(report.summary),
+            "parquet": str(report.parquet) if report.parquet else None,
+            "n_cases": len(report.rows),
+            "ran": len(report.ran),
+            "reused": len(report.reused),
+            "failed": len(report.failed),
+            "interrupted": report.interrupted,
+            "wall_time_s": self.wall_time,
+            "cases": [{"case": r.case.name, "status": r.status, "error": r.error,
+                       "reused": r.reused, "output": str(r.path)} for r in report.rows],
+        }
+
+
+def sweep(study: Path | str, *, workers: int | None = None, scheduler: str | None = None,
+          output: Path | str | None = None,
+          progress: Callable[[int, int, CaseRow | None], None] | None = None) -> SweepReport:
+    """Run every case of a study file (PRODUCT.md `drillsim sweep`, docs/batch.md): one
+    HDF5 file per case and summary.csv in the study's output folder (or `output`).
+
+    `workers` local processes (default: the usable cores) or `scheduler` the address of
+    a Dask scheduler, not both. Cases already finished are reused. `progress(done,
+    total, row)` is called once with (0, total, None) when the study is read, then as
+    each case finishes or is found finished. Failed cases are rows with status
+    'failed' (the others still run); on SIGINT/SIGTERM the summary of what finished is
+    written and the report says `interrupted`. ConfigError / OutputError /
+    SchedulerError (exit code 2) before any case runs.
+    """
+    from drillsim import sweep as batch
+
+    t0 = time.perf_counter()
+    if workers is not None and scheduler:
+        raise ConfigError([Problem("--workers", "--workers is for local runs; with "
+                                   "--scheduler the cluster's workers run the cases")])
+    loaded = batch.load_study(study, output=output)
+    if progress is not None:
+        progress(0, len(loaded.cases), None)
+    report = batch.execute_study(loaded, workers=workers, scheduler=scheduler,
+                                 progress=progress)
+    return SweepReport(loaded, report, time.perf_counter() - t0)
+
+
+__all__ = [
+    "load", "validate", "torque_drag", "torque_and_drag", "run", "summary", "plot",
+    "tune_friction", "fit_agitator", "sweep", "RunReport", "AgitatorReport", "SweepReport",
+]

@@ -43,7 +43,7 @@ DEMO = ROOT / "configs" / "studies" / "agitator_sweep_demo.yaml"
 PLAN = ROOT / "configs" / "horizontal_well.yaml"
 TARGET = 0.65
 # the sweep command whether or not drillsim.cli registers it already
-CLI = ("from drillsim.cli import app; from drillsim.cli_sweep import register; "
+CLI = ("from drillsim.cli import app; from drillsim.cli.sweep import register; "
        "register(app); app()")
 
 

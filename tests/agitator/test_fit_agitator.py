@@ -16,12 +16,12 @@ from scipy import stats
 
 from drillsim.agitator_fit import BenchData, fit_agitator, read_bench
 from drillsim.cli import app
-from drillsim.cli_agitator import COMMAND_NAME, register
+from drillsim.cli.fit_agitator import COMMAND_NAME, register
 from drillsim.config.schema import Agitator
 from drillsim.errors import FieldDataError
 from tests.cli_runner import invoke_cli
 
-register(app)  # no-op once cli.py registers the command itself
+register(app)  # a no-op: drillsim.cli registers the command itself
 
 ROOT = Path(__file__).resolve().parents[2]
 BENCH = ROOT / "fielddata" / "agitator_bench_test.csv"

@@ -23,17 +23,17 @@ import yaml
 
 from drillsim import sweep as sw
 from drillsim.cli import app
-from drillsim.cli_sweep import register
+from drillsim.cli.sweep import register
 from tests.cli_runner import invoke_cli
 
-register(app)  # until drillsim.cli registers it itself (a second call does nothing)
+register(app)  # a no-op: drillsim.cli registers it itself
 
 ROOT = Path(__file__).resolve().parents[2]
 HORIZONTAL = ROOT / "configs" / "horizontal_well.yaml"
 DEMO = ROOT / "configs" / "studies" / "agitator_sweep_demo.yaml"
 VENV_BIN = Path(sys.executable).parent
 # the sweep command in a fresh process, whether or not drillsim.cli registers it already
-CLI = ("from drillsim.cli import app; from drillsim.cli_sweep import register; "
+CLI = ("from drillsim.cli import app; from drillsim.cli.sweep import register; "
        "register(app); app()")
 
 GRID = {  # 3 s: more than one output chunk, still a few hundredths of a second of work

@@ -6,10 +6,10 @@ import os
 from pathlib import Path
 
 from drillsim.cli import app
-from drillsim.cli_tune import COMMAND_NAME, register
+from drillsim.cli.tune_friction import COMMAND_NAME, register
 from tests.cli_runner import invoke_cli
 
-register(app)  # no-op once cli.py registers the command itself
+register(app)  # a no-op: drillsim.cli registers the command itself
 
 ROOT = Path(__file__).resolve().parents[2]
 CONFIGS = ROOT / "configs"

@@ -1,6 +1,6 @@
 """`drillsim fit-agitator`: the agitator flow laws from bench data (MODEL.md 7.2).
 
-cli.py calls `register(app)`; registering twice is a no-op.
+The work is drillsim.api.fit_agitator; the report text is drillsim.agitator_fit's.
 """
 
 from __future__ import annotations
@@ -10,10 +10,12 @@ from typing import Optional
 
 import typer
 
+from drillsim.cli._app import add_command, err, exit_codes, print_json
+
 COMMAND_NAME = "fit-agitator"
 
 
-def fit_agitator_cmd(
+def fit_agitator(
     test_file: Path = typer.Argument(..., metavar="TEST.csv",
                                      help="Bench data: flow_rate_gpm (or _L_per_min, _m3_per_s), "
                                           "frequency_Hz, force_amplitude_kN (or _N, _lbf), "
@@ -35,40 +37,22 @@ def fit_agitator_cmd(
 
     Example: drillsim fit-agitator fielddata/agitator_bench_test.csv --plot fit.png
     """
-    from drillsim.cli import _err, _fail, _print_json
+    with exit_codes():
+        from drillsim import api
 
-    try:
-        from drillsim.agitator_fit import NOISE_MODELS, fit_agitator, plot_fit, read_bench
-        from drillsim.errors import FieldDataError, OutputError
-
-        if noise not in NOISE_MODELS:
-            raise FieldDataError(f"--noise {noise!r}: use one of {', '.join(NOISE_MODELS)}")
-        if plot is not None:
-            parent = plot.parent if str(plot.parent) else Path(".")
-            if not parent.is_dir():
-                raise OutputError(f"--plot {plot}: folder {parent} does not exist")
-        fit = fit_agitator(read_bench(test_file), offset=offset, noise=noise)
-        written = plot_fit(fit, plot) if plot is not None else None
-    except BaseException as exc:  # noqa: BLE001 - mapped to exit codes
-        if isinstance(exc, typer.Exit):
-            raise
-        _fail(exc)
-    for warning in fit.warnings:
-        _err(f"warning: {warning}")
+        report = api.fit_agitator(test_file, offset=offset, noise=noise, plot=plot)
+    for warning in report.fit.warnings:
+        err(f"warning: {warning}")
     if as_json:
-        data = fit.as_dict()
-        data["plot"] = None if written is None else str(written)
-        _print_json(data)
+        print_json(report.as_dict())
     else:
         from drillsim.agitator_fit import format_report
 
-        typer.echo(format_report(fit))
-    if written is not None:
-        _err(f"wrote {written}")
+        typer.echo(format_report(report.fit))
+    if report.plot is not None:
+        err(f"wrote {report.plot}")
 
 
 def register(app: typer.Typer) -> None:
     """Add `fit-agitator` to `app` (once)."""
-    if any(c.name == COMMAND_NAME for c in app.registered_commands):
-        return
-    app.command(COMMAND_NAME)(fit_agitator_cmd)
+    add_command(app, COMMAND_NAME, fit_agitator)

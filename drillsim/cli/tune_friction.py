@@ -1,7 +1,7 @@
 """`drillsim tune-friction`: fit friction factors to field data (MODEL.md 8).
 
-cli.py calls `register(app)`; registering twice is a no-op. The work is in
-drillsim.fielddata (readers) and drillsim.tuning (model, fit, report, plot).
+The work is drillsim.api.tune_friction (readers in drillsim.fielddata; model, fit,
+report and plot in drillsim.tuning); here are the options and the readable report.
 """
 
 from __future__ import annotations
@@ -11,66 +11,15 @@ from pathlib import Path
 
 import typer
 
+from drillsim.cli._app import add_command, err, exit_codes, print_json
+
 COMMAND_NAME = "tune-friction"
 
 SET_HELP = ("Override a plan field: PATH=VALUE, e.g. --set fluid.density='1.2 sg' "
             "(repeatable).")
 
 
-def _parse_sigma(items: list[str]) -> dict[str, float]:
-    from drillsim.errors import FieldDataError
-    from drillsim.tuning import CHANNELS, HOOKLOAD_CHANNELS
-    from drillsim.units import UnitParseError, to_plan_unit
-
-    out = {}
-    for text in items:
-        if "=" not in text:
-            raise FieldDataError(f"--sigma {text!r}: expected CHANNEL=VALUE, e.g. "
-                                 "--sigma pick_up_hookload='5 kN'")
-        name, value = (t.strip() for t in text.split("=", 1))
-        if name not in CHANNELS:
-            raise FieldDataError(f"--sigma {text!r}: unknown channel {name!r}; channels are "
-                                 + ", ".join(CHANNELS))
-        kind = "force" if name in HOOKLOAD_CHANNELS else "torque"
-        try:
-            out[name] = to_plan_unit(value, kind)
-        except UnitParseError as exc:
-            raise FieldDataError(f"--sigma {text!r}: {exc}") from None
-        if not out[name] > 0:
-            raise FieldDataError(f"--sigma {text!r}: must be > 0")
-    return out
-
-
-def _force_option(value: str, name: str):
-    """'fit' or a force with units (plain numbers in N)."""
-    from drillsim.errors import FieldDataError
-    from drillsim.units import UnitParseError, to_plan_unit
-
-    if value.strip().lower() == "fit":
-        return "fit"
-    try:
-        return to_plan_unit(value, "force")
-    except UnitParseError as exc:
-        raise FieldDataError(f"--{name} {value!r}: expected 'fit' or a force ({exc})") from None
-
-
-def _mu_option(value: str, name: str, allow_same: bool):
-    from drillsim.errors import FieldDataError
-
-    v = value.strip().lower()
-    if v == "fit" or (allow_same and v == "same"):
-        return v
-    try:
-        x = float(v)
-    except ValueError:
-        extra = ", 'same' (one friction factor for cased and open hole)" if allow_same else ""
-        raise FieldDataError(f"--{name} {value!r}: expected 'fit'{extra} or a number") from None
-    if not (0.0 <= x <= 2.0):
-        raise FieldDataError(f"--{name} {value!r}: a friction factor must be in [0, 2]")
-    return x
-
-
-def tune_friction_cmd(
+def tune_friction(
     plan: Path = typer.Argument(..., metavar="WELL.yaml", help="Well plan YAML."),
     field_file: Path = typer.Argument(..., metavar="FIELD.csv",
                                       help="Field data: CSV or LAS (.las)."),
@@ -140,105 +89,29 @@ def tune_friction_cmd(
 
     Example: drillsim tune-friction configs/twin_well.yaml fielddata/twin_broomstick.csv --plot broomstick.png
     """
-    from drillsim.cli import _err, _fail, _load, _print_json
+    with exit_codes():
+        from drillsim import api
 
-    try:
-        from drillsim import tuning
-        from drillsim.errors import ConfigError, FieldDataError, OutputError, Problem
-        from drillsim.fielddata import read_field_data
-        from drillsim.trajectory import trajectory_from_config
-        from drillsim.units import UnitParseError, to_plan_unit
-
-        if loss not in ("huber", "linear"):
-            raise FieldDataError(f"--loss {loss!r}: use 'huber' or 'linear'")
-        if stale_run < 0:
-            raise FieldDataError("--stale-run must be >= 0")
-        if confirm_depths < 1:
-            raise FieldDataError("--confirm-depths must be >= 1")
-        if segment_length is not None and not segment_length > 0:
-            raise FieldDataError("--segment-length must be > 0 m")
-        try:
-            min_wob_n = to_plan_unit(min_wob, "force")
-        except UnitParseError as exc:
-            raise FieldDataError(f"--min-wob {min_wob!r}: {exc}") from None
-        if plot is not None:
-            parent = plot.parent if str(plot.parent) else Path(".")
-            if not parent.is_dir():
-                raise OutputError(f"--plot {plot}: folder {parent} does not exist")
-        options = tuning.FitOptions(
-            mu_cased=_mu_option(mu_cased, "mu-cased", True),
-            mu_open=_mu_option(mu_open, "mu-open", False),
-            block_weight=_force_option(block_weight, "block-weight"),
-            bit_torque_coefficient=_mu_option(bit_torque_coefficient,
-                                              "bit-torque-coefficient", False)
-            if bit_torque_coefficient.strip().lower() == "fit"
-            else _coef(bit_torque_coefficient),
-            torque_offset=_torque_option(torque_offset),
-            loss=loss, sigma=_parse_sigma(list(sigma or [])))
-        chans = [c.strip() for c in channels.split(",") if c.strip()] if channels else None
-        loaded = _load(plan, set_)
-        try:
-            trajectory = trajectory_from_config(loaded.plan.trajectory, loaded.base_dir)
-        except ValueError as exc:
-            raise ConfigError([Problem("trajectory", str(exc))], str(loaded.path)) from None
-        data = read_field_data(field_file, list(column or []))
-        outcome = tuning.tune(
-            loaded.plan, trajectory, data, options,
-            depth_range=tuning.parse_range(depth_range, "--depth-range"),
-            validate_range=tuning.parse_range(validate_range, "--validate-range"),
-            min_rpm=min_rpm, min_wob=min_wob_n, stale_run=stale_run, channels=chans,
-            segment_length=segment_length)
-        report = tuning.result_dict(outcome)
-        if confirm:
-            report["confirm"] = tuning.confirm(outcome, confirm_depths)
-        written = tuning.plot(outcome, plot) if plot is not None else None
-        report["plot"] = None if written is None else str(written)
-        report["plan"] = str(loaded.path)
-        report["field_data"] = str(data.path)
-        report["columns"] = {k: {"header": s.header, "unit": s.unit}
-                             for k, s in data.columns.items()}
-    except BaseException as exc:
-        if isinstance(exc, typer.Exit):
-            raise
-        _fail(exc)
+        report = api.tune_friction(
+            plan, field_file, list(set_ or []), columns=list(column or []),
+            mu_cased=mu_cased, mu_open=mu_open, block_weight=block_weight,
+            bit_torque_coefficient=bit_torque_coefficient, torque_offset=torque_offset,
+            depth_range=depth_range, validate_range=validate_range, channels=channels,
+            min_rpm=min_rpm, min_wob=min_wob, stale_run=stale_run, loss=loss,
+            sigma=list(sigma or []), segment_length=segment_length, confirm=confirm,
+            confirm_depths=confirm_depths, plot=plot)
     for warning in report["warnings"]:
-        _err(f"warning: {warning}")
+        err(f"warning: {warning}")
     for note in report["notes"]:
-        _err(f"note: {note}")
+        err(f"note: {note}")
     if not report["converged"]:
-        _err(f"warning: the fit did not converge: {report['message']}")
+        err(f"warning: the fit did not converge: {report['message']}")
     if as_json:
-        _print_json(report)
+        print_json(report)
     else:
         typer.echo(format_report(report))
-    if written is not None:
-        _err(f"wrote {written}")
-
-
-def _torque_option(value: str):
-    from drillsim.errors import FieldDataError
-    from drillsim.units import UnitParseError, to_plan_unit
-
-    if value.strip().lower() in ("fit", "auto"):
-        return value.strip().lower()
-    try:
-        return to_plan_unit(value, "torque")
-    except UnitParseError as exc:
-        raise FieldDataError(f"--torque-offset {value!r}: expected 'fit' or a torque "
-                             f"({exc})") from None
-
-
-def _coef(text: str) -> float:
-    from drillsim.errors import FieldDataError
-
-    try:
-        x = float(text)
-    except ValueError:
-        raise FieldDataError(f"--bit-torque-coefficient {text!r}: expected 'fit' or a "
-                             "number") from None
-    if not x >= 0:
-        raise FieldDataError("--bit-torque-coefficient must be >= 0")
-    return x
+    if report["plot"] is not None:
+        err(f"wrote {report['plot']}")
 
 
 def _num(x, scale=1.0, digits=3):
@@ -340,6 +213,4 @@ def format_report(d: dict) -> str:
 
 def register(app: typer.Typer) -> None:
     """Add `tune-friction` to `app` (once)."""
-    if any(c.name == COMMAND_NAME for c in app.registered_commands):
-        return
-    app.command(COMMAND_NAME)(tune_friction_cmd)
+    add_command(app, COMMAND_NAME, tune_friction)

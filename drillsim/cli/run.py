@@ -1,0 +1,74 @@
+"""`drillsim run`: simulate a plan, write HDF5, print a summary (drillsim.api.run)."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+from typing import List, Optional
+
+import typer
+
+from drillsim.cli._app import (
+    SET_HELP,
+    add_command,
+    err,
+    exit_codes,
+    load,
+    print_json,
+    sigterm_as_interrupt,
+    stderr_console,
+    summary_text,
+)
+
+COMMAND_NAME = "run"
+
+
+def run(
+    plan: Path = typer.Argument(..., help="Well plan YAML."),
+    output: Optional[Path] = typer.Option(None, "-o", "--output",
+                                          help="HDF5 file to write (default: PLAN-NAME.h5 here)."),
+    set_: Optional[List[str]] = typer.Option(None, "--set", help=SET_HELP),
+    duration: Optional[str] = typer.Option(None, help="Simulated time, overrides simulation.duration."),
+    overwrite: bool = typer.Option(False, "--overwrite", help="Replace an existing output file."),
+    quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar, no summary."),
+    as_json: bool = typer.Option(False, "--json", help="Print the summary as JSON on stdout."),
+):
+    """Simulate the well plan and write HDF5 time histories; print a short summary.
+
+    Example: drillsim run configs/horizontal_well.yaml -o run.h5 --set operation.surface_rpm=80
+    """
+    with sigterm_as_interrupt(), exit_codes():
+        from drillsim import api
+
+        overrides = list(set_ or [])
+        if duration is not None:
+            overrides.append(f"simulation.duration={duration}")
+        # loaded first: the bar needs the duration, and shows while the kernels compile
+        loaded = load(plan, overrides)
+        out = output if output is not None else Path(f"{plan.stem}.h5")
+        if not quiet and not as_json and sys.stderr.isatty():
+            from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+
+            with Progress(TextColumn("simulating"), BarColumn(),
+                          TextColumn("{task.completed:.1f}/{task.total:.1f} s"),
+                          TimeRemainingColumn(), transient=True,
+                          console=stderr_console()) as bar:
+                task = bar.add_task("run", total=loaded.plan.simulation.duration)
+                report = api.run(loaded, out, overwrite=overwrite,
+                                 progress=lambda t, T: bar.update(task, completed=t))
+        else:
+            report = api.run(loaded, out, overwrite=overwrite)
+    result = report.result
+    if as_json:
+        print_json(report.as_dict())
+    elif not quiet:
+        err(f"wrote {result.path} ({result.simulated_time:.2f} s simulated in "
+            f"{result.wall_time:.2f} s wall, {result.realtime_factor:.0f}x real time, "
+            f"{result.n_nodes} nodes, "
+            + (f"dt {result.dt * 1e3:.3f} ms)" if result.dt else "LSODA)"))
+        typer.echo(summary_text(report.as_dict()))
+
+
+def register(app: typer.Typer) -> None:
+    """Add `run` to `app` (once)."""
+    add_command(app, COMMAND_NAME, run)

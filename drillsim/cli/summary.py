@@ -1,0 +1,36 @@
+"""`drillsim summary`: key metrics of a run file (drillsim.api.summary)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Optional
+
+import typer
+
+from drillsim.cli._app import add_command, exit_codes, print_json, summary_text
+
+COMMAND_NAME = "summary"
+
+
+def summary(
+    run_file: Path = typer.Argument(..., help="HDF5 file written by drillsim run."),
+    start: Optional[float] = typer.Option(None, "--from", help="Start of the window, s (default: half the run)."),
+    as_json: bool = typer.Option(False, "--json", help="Print one JSON object on stdout."),
+):
+    """Key metrics of a run over a time window.
+
+    Example: drillsim summary run.h5 --from 10 --json
+    """
+    with exit_codes():
+        from drillsim import api
+
+        data = api.summary(run_file, start)
+    if as_json:
+        print_json(data)
+    else:
+        typer.echo(summary_text(data))
+
+
+def register(app: typer.Typer) -> None:
+    """Add `summary` to `app` (once)."""
+    add_command(app, COMMAND_NAME, summary)

@@ -1,0 +1,57 @@
+"""`drillsim validate`: check a well plan and print what follows from it (drillsim.api.validate)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import List, Optional
+
+import typer
+
+from drillsim.cli._app import SET_HELP, add_command, exit_codes, print_json
+
+COMMAND_NAME = "validate"
+
+
+def validate(
+    plan: Path = typer.Argument(..., help="Well plan YAML."),
+    set_: Optional[List[str]] = typer.Option(None, "--set", help=SET_HELP),
+    as_json: bool = typer.Option(False, "--json", help="Print one JSON object on stdout."),
+):
+    """Check a well plan and print derived quantities (depths, weights, modes, stable dt).
+
+    Example: drillsim validate configs/horizontal_well.yaml --json
+    """
+    with exit_codes():
+        from drillsim import api
+
+        data = api.validate(plan, set_ or [])
+    if as_json:
+        print_json(data)
+        return
+    typer.echo(format_validation(data))
+
+
+def format_validation(data: dict) -> str:
+    """The readable lines of a validate result (kN, ms, Hz)."""
+    freq_a = ", ".join(f"{x:.3f}" for x in data["natural_frequencies_axial"])
+    freq_t = ", ".join(f"{x:.3f}" for x in data["natural_frequencies_torsional"])
+    lines = [
+        f"{data['name']}: valid",
+        f"  hole depth          {data['hole_depth_md']:.1f} m MD, TVD {data['tvd_at_hole_depth']:.1f} m, "
+        f"N {data['north_at_hole_depth']:.1f} m, E {data['east_at_hole_depth']:.1f} m",
+        f"  max dogleg severity {data['max_dogleg_severity']:.2f} deg/30 m",
+        f"  bit depth           {data['bit_depth']:.1f} m, {data['n_segments']} segments",
+        f"  string weight       {data['string_weight_air'] / 1e3:.1f} kN in air, "
+        f"{data['string_weight_buoyed'] / 1e3:.1f} kN buoyed",
+        f"  static hookload     {data['static_hookload'] / 1e3:.1f} kN (rotating off bottom)",
+        f"  axial modes         {freq_a} Hz",
+        f"  torsional modes     {freq_t} Hz",
+        f"  stable time step    {data['stable_time_step'] * 1e3:.3f} ms "
+        f"(default dt {data['default_time_step'] * 1e3:.3f} ms)",
+    ]
+    return "\n".join(lines)
+
+
+def register(app: typer.Typer) -> None:
+    """Add `validate` to `app` (once)."""
+    add_command(app, COMMAND_NAME, validate)
