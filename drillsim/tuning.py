@@ -55,7 +55,7 @@ from drillsim.errors import FieldDataError
 from drillsim.fielddata import CANONICAL, FieldData
 from drillsim.params import build_bundle, hole_depth, section_friction
 from drillsim.segments import SegmentBundle
-from drillsim.torque_drag import _normal_integral_linear_T, _segment_step
+from drillsim.kernels.broomstick import rotating_tops as _rotating_tops, trip_tops as _trip_tops
 
 CHANNELS = ("pick_up_hookload", "slack_off_hookload", "rotating_hookload", "off_bottom_torque",
             "hookload", "surface_torque")
@@ -105,47 +105,6 @@ def bundle_at_depth(plan, trajectory, depth: float, segment_length: float | None
                     ) -> SegmentBundle:
     return build_bundle(string_at_depth(plan, depth), trajectory, depth=depth,
                         segment_length=segment_length)
-
-
-# ------------------------------------------------------------------------ batch kernels
-@numba.njit(cache=True)
-def _trip_tops(W, inc, dinc, dazi, cased, start, stop, T_bit, mu_c, mu_o, sign, out):
-    """Axial force at the top for pick-up (sign +1) or slack-off (sign -1), N.
-
-    Per depth k, bottom-up over its segments start[k] .. stop[k]-1 from T = T_bit[k]:
-    the exact frozen-geometry step of drillsim.torque_drag (dT = W cos a +- mu N).
-    """
-    for k in range(start.shape[0]):
-        T = T_bit[k]
-        for i in range(stop[k] - 1, start[k] - 1, -1):
-            mu = mu_c if cased[i] > 0.5 else mu_o
-            T = _segment_step(T, W[i], inc[i], dinc[i], dazi[i], sign * mu)
-        out[k] = T
-
-
-@numba.njit(cache=True)
-def _rotating_tops(W, inc, dinc, dazi, r_c, cased, start, stop, T_bit, T_top, A_c, A_o):
-    """Rotating string: top axial force (N) and the friction-torque integrals
-    A = sum N r_c (N m per unit mu) over the cased and the open segments.
-
-    dT = W cos a;  N from eq. 2.1 with T linear over the segment (closed form, as in
-    drillsim.torque_drag);  M = mu_c A_c + mu_o A_o.
-    """
-    for k in range(start.shape[0]):
-        T = T_bit[k]
-        ac = 0.0
-        ao = 0.0
-        for i in range(stop[k] - 1, start[k] - 1, -1):
-            T_up = T + W[i] * math.cos(inc[i])
-            N = _normal_integral_linear_T(T, T_up, W[i], inc[i], dinc[i], dazi[i])
-            if cased[i] > 0.5:
-                ac += N * r_c[i]
-            else:
-                ao += N * r_c[i]
-            T = T_up
-        T_top[k] = T
-        A_c[k] = ac
-        A_o[k] = ao
 
 
 class DepthSet:
