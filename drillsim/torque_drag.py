@@ -25,7 +25,6 @@ results. `normal_force_scalar` and `_segment_step` are re-exported for the tests
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
