@@ -153,8 +153,12 @@ def energy_audit(energy_row: np.ndarray, mech0: float) -> dict:
 
 def run(loaded, output: Path, overwrite: bool = False,
         progress: Callable[[float, float], None] | None = None,
-        duration: float | None = None) -> RunResult:
-    """Simulate the loaded plan and stream the histories to `output` (HDF5)."""
+        duration: float | None = None, chunk_wall_target: float | None = None) -> RunResult:
+    """Simulate the loaded plan and stream the histories to `output` (HDF5).
+
+    `chunk_wall_target`: s of wall time per output chunk (default CHUNK_WALL_TARGET);
+    math.inf gives the longest chunks, for runs that report no progress. The results do
+    not depend on it (time comes from the global step count)."""
     output = Path(output)
     try:
         check_writable(output, overwrite)
@@ -164,7 +168,8 @@ def run(loaded, output: Path, overwrite: bool = False,
         raise OutputError(f"cannot write {output}: {exc}") from None
     with _StopSignals() as stop:
         try:
-            return _run(loaded, output, progress, duration, stop)
+            target = CHUNK_WALL_TARGET if chunk_wall_target is None else chunk_wall_target
+            return _run(loaded, output, progress, duration, stop, target)
         except (KeyboardInterrupt, Exception) as exc:
             # a failure after a signal during the set-up (e.g. numba's compiler, whose
             # callback swallowed the KeyboardInterrupt of a second signal) is the interrupt
@@ -174,7 +179,8 @@ def run(loaded, output: Path, overwrite: bool = False,
                                         f"started; {output} not written") from None
 
 
-def _run(loaded, output: Path, progress, duration, stop: _StopSignals) -> RunResult:
+def _run(loaded, output: Path, progress, duration, stop: _StopSignals,
+         chunk_wall_target: float) -> RunResult:
     try:
         model = prepare(loaded)
     except ValueError as exc:  # as drillsim.api: a plan the builders reject
@@ -261,9 +267,9 @@ def _run(loaded, output: Path, progress, duration, stop: _StopSignals) -> RunRes
                 break
             elapsed = _time.perf_counter() - t_chunk
             if elapsed > 0:
-                # aim for CHUNK_WALL_TARGET of wall time per chunk
+                # aim for chunk_wall_target of wall time per chunk
                 rate = m / elapsed
-                chunk_samples = int(min(max(1, rate * CHUNK_WALL_TARGET), 5000))
+                chunk_samples = int(min(max(1, rate * chunk_wall_target), 5000))
             if progress is not None:
                 progress(done * interval, duration)
     except OSError as exc:
