@@ -1,0 +1,220 @@
+"""The study: validate every case before anything runs, reuse finished case files, run
+the rest on local cores or a Dask cluster, write the summary."""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+from drillsim.errors import ConfigError, OutputError, Problem, SimulationInterrupted
+from drillsim.sweep.case import finished_metrics
+from drillsim.sweep.executors import CONNECT_TIMEOUT, connect, run_dask, run_local, usable_cores
+from drillsim.sweep.locking import Lock
+from drillsim.sweep.naming import config_hash
+from drillsim.sweep.study import Case, Study, override_text, study_problem
+from drillsim.sweep.table import (
+    STATUS_FAILED,
+    STATUS_INTERRUPTED,
+    STATUS_OK,
+    CaseRow,
+    write_summary,
+)
+
+Progress = Callable[[int, int, CaseRow], None]
+
+
+@dataclass
+class Job:
+    """One validated case, ready to run."""
+
+    index: int
+    case: Case
+    path: Path  # the case's HDF5 file
+    digest: str  # configuration hash
+    spec: dict  # what a worker needs (picklable, no open files)
+
+
+def _clean_override_message(message: str, text: str) -> str:
+    message = message.replace(f"--set {text}: ", "").replace(f" (from --set {text})", "")
+    return message.replace("--set ", "")
+
+
+def _prepare_jobs(study: Study) -> list[Job]:
+    """Load every case's plan with its overrides; ConfigError listing every problem (each
+    once, at the study key that caused it, or in the base plan for the cases it hits)."""
+    from drillsim.config.loader import load_plan_text
+
+    source = study.source or str(study.path)
+    try:
+        text = study.base.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ConfigError(f"cannot read the base plan {study.base}: {exc}", source) from None
+    base_name = str(study.base)
+    problems: dict[tuple, tuple[Problem, list[str]]] = {}
+    jobs = []
+    origins = study.case_origins or [None] * len(study.cases)
+    for index, (case, origin) in enumerate(zip(study.cases, origins)):
+        overrides = case.override_strings()
+        try:
+            loaded = load_plan_text(text, study.base.parent, base_name, overrides)
+        except ConfigError as exc:
+            for p in exc.problems:
+                key = next((k for k in case.overrides
+                            if p.path == k or p.path.startswith(k + ".")
+                            or f"--set {k}=" in p.message), None)
+                if key is not None:
+                    where = (("grid", key) if key in study.grid_keys or origin is None
+                             else ("cases", origin, key))
+                    text_ = f"{key}={override_text(case.overrides[key])}"
+                    msg = _clean_override_message(p.message, text_)
+                    if p.path != key:
+                        msg = f"{p.path}: {msg}"
+                    if f"{case.overrides[key]!r}" not in msg and "unknown path" not in msg:
+                        msg += f" (value {case.overrides[key]!r})"
+                    prob = study_problem(study.positions, where, msg)
+                else:
+                    at = f" (line {p.line})" if p.line is not None else ""
+                    prob = Problem(f"base {p.path}" if p.path else "base",
+                                   f"{p.message}{at} in {study.base.name}")
+                entry = problems.setdefault((prob.path, prob.message), (prob, []))
+                entry[1].append(case.name)
+            continue
+        loaded.path = study.base
+        jobs.append(Job(index, case, study.output / f"{case.name}.h5", config_hash(loaded), {
+            "name": case.name,
+            "text": text,
+            "base_dir": str(study.base.parent),
+            "source": base_name,
+            "overrides": overrides,
+            "override_map": case.overrides,
+            "output": str(study.output / f"{case.name}.h5"),
+        }))
+        jobs[-1].spec["hash"] = jobs[-1].digest
+    if problems:
+        out = []
+        for prob, names in problems.values():
+            if prob.path.startswith("base"):
+                more = f" and {len(names) - 1} more" if len(names) > 1 else ""
+                prob.message += f" (case {names[0]}{more})"
+            out.append(prob)
+        out.sort(key=lambda p: (p.line is None, p.line or 0, p.path))
+        raise ConfigError(out, source)
+    return jobs
+
+
+def _check_output(folder: Path) -> None:
+    """Create the output folder and prove that a file can be written there."""
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        probe = folder / f".drillsim-probe-{os.getpid()}"
+        probe.write_bytes(b"x")
+        probe.unlink()
+    except OSError as exc:
+        raise OutputError(f"cannot write the study output folder {folder}: "
+                          f"{exc.strerror or exc}") from None
+
+
+@dataclass
+class StudyReport:
+    summary: Path
+    parquet: Path | None
+    rows: list[CaseRow]
+    interrupted: bool = False
+
+    @property
+    def failed(self) -> list[CaseRow]:
+        return [r for r in self.rows if r.status == STATUS_FAILED]
+
+    @property
+    def reused(self) -> list[CaseRow]:
+        return [r for r in self.rows if r.reused]
+
+    @property
+    def ran(self) -> list[CaseRow]:
+        return [r for r in self.rows if not r.reused and r.status == STATUS_OK]
+
+
+def execute_study(study: Study, workers: int | None = None, scheduler: str | None = None,
+                  progress: Progress | None = None,
+                  connect_timeout: float = CONNECT_TIMEOUT) -> StudyReport:
+    """Validate, reuse what is finished, run the rest, write the summary.
+
+    Raises ConfigError/OutputError/SchedulerError (exit code 2) before any case runs.
+    A failed case is recorded in its row; an interrupted study still writes the summary
+    of what finished (report.interrupted is then True).
+    """
+    if workers is not None and workers < 1:
+        raise ConfigError([Problem("--workers", f"must be at least 1, got {workers}")])
+    jobs = _prepare_jobs(study)
+    _check_output(study.output)
+    total = len(jobs)
+    rows = {job.index: CaseRow(job.case, job.path) for job in jobs}
+    count = 0
+
+    def done(row: CaseRow) -> None:
+        nonlocal count
+        count += 1
+        if progress is not None:
+            progress(count, total, row)
+
+    interrupted = False
+    with Lock(study.output):
+        todo = []
+        for job in jobs:
+            metrics = finished_metrics(job.path, job.digest)
+            if metrics is None:
+                todo.append(job)
+                continue
+            row = rows[job.index]
+            row.status, row.error, row.metrics, row.reused = STATUS_OK, "", metrics, True
+            done(row)
+        try:
+            if todo and scheduler:
+                client = connect(scheduler, connect_timeout)
+                try:
+                    interrupted = run_dask(client, todo, rows, done)
+                finally:
+                    try:
+                        client.close(timeout=5)
+                    except Exception:  # noqa: BLE001
+                        pass
+            elif todo:
+                n = workers if workers is not None else usable_cores()
+                interrupted = run_local(todo, rows, n, done)
+        except KeyboardInterrupt:
+            interrupted = True
+        ordered = [rows[job.index] for job in jobs]
+        # a case stopped by a signal that reached the workers only counts too
+        interrupted = interrupted or any(r.status == STATUS_INTERRUPTED for r in ordered)
+        if interrupted:
+            for row in ordered:
+                if row.status == STATUS_INTERRUPTED and row.error == "not run":
+                    row.error = "not run: the sweep was interrupted"
+        csv_path, parquet_path = write_summary(study, ordered)
+    return StudyReport(csv_path, parquet_path, ordered, interrupted)
+
+
+def run_study(study: Study, workers: int | None = None, scheduler: str | None = None,
+              progress: Progress | None = None) -> Path:
+    """Run a study; returns the path of summary.csv.
+
+    `workers`: local processes (default: the core count); `scheduler`: the address of a
+    Dask distributed scheduler (``tcp://host:port``) to run the cases on instead;
+    `progress(done, total, row)` is called as each case finishes (or is found finished).
+    Raises SimulationInterrupted (exit code 130) after writing the summary when
+    interrupted; failed cases are rows with status ``failed`` and their error.
+    """
+    report = execute_study(study, workers=workers, scheduler=scheduler, progress=progress)
+    if report.interrupted:
+        raise SimulationInterrupted(f"interrupted; finished cases kept, summary of what ran "
+                                    f"in {report.summary}")
+    return report.summary
+
+
+def format_duration(seconds: float) -> str:
+    if not math.isfinite(seconds):
+        return "n/a"
+    return f"{seconds:.1f} s" if seconds < 120 else f"{seconds / 60:.1f} min"
