@@ -1,5 +1,9 @@
 """Field-data readers for friction tuning: CSV and LAS files to canonical SI channels.
 
+The CSV rows come from `drillsim.fieldfile` (the reader of every table: comments, the
+delimiter, line numbers, unit-suffixed headers); this module maps their columns to the
+canonical channels and converts the values.
+
 A field file is a table of rows (one per bit depth or time sample) whose columns are
 recognised by name. A column whose header is a *canonical name* followed by a *unit
 suffix* loads directly (the convention of the Volve extracts): ``md_m``,
@@ -18,15 +22,14 @@ raises `FieldDataError` (exit code 2) with a message that says what to change.
 
 from __future__ import annotations
 
-import csv
 import math
-import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from drillsim.errors import FieldDataError
+from drillsim.fieldfile import TableFileError, column, read_table, split_unit_suffix
 
 # canonical name -> quantity kind
 CANONICAL: dict[str, str] = {
@@ -183,13 +186,7 @@ def known_suffixes(kind: str) -> str:
 def _split_header(header: str) -> tuple[str, str | None] | None:
     """(canonical, suffix or None) when `header` is a canonical name with an optional
     unit suffix; None when it names no canonical channel. Longest names match first."""
-    low = header.strip().lower()
-    for name in sorted(CANONICAL, key=len, reverse=True):
-        if low == name:
-            return name, None
-        if low.startswith(name + "_"):
-            return name, header.strip()[len(name) + 1:]
-    return None
+    return split_unit_suffix(header, CANONICAL)
 
 
 # ------------------------------------------------------------------------------ mapping
@@ -360,47 +357,33 @@ def _scaled(values: np.ndarray, spec: ColumnSpec, path: Path, lines: np.ndarray,
     return out
 
 
-_COMMENT = re.compile(r"^\s*#")
+CSV_READ_MESSAGES = {
+    "missing": "field data file not found: {path}",
+    "folder": "{path} is a folder, not a field data file",
+    "encoding": "{path} is not UTF-8 text ({cause}); save it as UTF-8 CSV",
+    "unreadable": "cannot read {path}: {cause}",
+}
 
 
 def read_csv(path: Path | str, columns: list[ColumnMap] | None = None) -> FieldData:
     """Read a CSV field file (comma, semicolon or tab separated; '#' comment lines and
-    blank lines skipped; the first other line is the header)."""
+    blank lines skipped; the first other line is the header: drillsim.fieldfile)."""
     p = Path(path)
     try:
-        text = p.read_text(encoding="utf-8-sig")
-    except FileNotFoundError:
-        raise FieldDataError(f"field data file not found: {p}") from None
-    except IsADirectoryError:
-        raise FieldDataError(f"{p} is a folder, not a field data file") from None
-    except UnicodeDecodeError as exc:
-        raise FieldDataError(f"{p} is not UTF-8 text ({exc}); save it as UTF-8 CSV") from None
-    except OSError as exc:
-        raise FieldDataError(f"cannot read {p}: {exc}") from None
-    lines = text.splitlines()
-    numbered = [(n, s) for n, s in enumerate(lines, start=1)
-                if s.strip() and not _COMMENT.match(s)]
-    if not numbered:
+        table = read_table(p)
+    except TableFileError as exc:
+        raise FieldDataError(exc.message(CSV_READ_MESSAGES)) from None
+    if table.empty:
         raise FieldDataError(f"{p} is empty: expected a header row and data rows")
-    header_line = numbered[0][1]
-    delimiter = ","
-    for cand in (",", ";", "\t"):
-        if cand in header_line:
-            delimiter = cand
-            break
-    reader = csv.reader([s for _, s in numbered], delimiter=delimiter)
-    rows = list(reader)
-    headers = [h.strip() for h in rows[0]]
+    headers = table.header
     found = _resolve_columns(headers, list(columns or []), p)
     _require_depth(found, headers, p)
-    data_rows = rows[1:]
-    line_no = np.array([n for n, _ in numbered[1:]], dtype=np.int64)
+    line_no = np.array([line for line, _ in table.rows], dtype=np.int64)
     values: dict[str, np.ndarray] = {}
     for name, (index, spec) in found.items():
-        out = np.empty(len(data_rows))
-        for r, row in enumerate(data_rows):
-            cell = row[index] if index < len(row) else ""
-            out[r] = _parse_cell(cell, p, int(line_no[r]), spec.header)
+        out = np.empty(len(table.rows))
+        for r, (line, cell) in enumerate(column(table, index)):
+            out[r] = _parse_cell(cell, p, line, spec.header)
         values[name] = _scaled(out, spec, p, line_no)
     return FieldData(p, "csv", headers, {k: v[1] for k, v in found.items()}, values, line_no)
 

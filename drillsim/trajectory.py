@@ -22,13 +22,15 @@ Conventions
 
 from __future__ import annotations
 
-import csv
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
+
+from drillsim.fieldfile import SURVEY_COLUMNS  # noqa: F401 (re-exported)
+from drillsim.fieldfile import read_survey as read_survey_csv
+from drillsim.paths import resolve_relative
 
 MD_TOLERANCE = 1e-9  # m, how far outside [md[0], md[-1]] an MD may be and still be clamped
 _VERTICAL_TOL_DEG = 1e-9  # deg, an inclination below this counts as vertical
@@ -36,7 +38,6 @@ _SMALL_DOGLEG = 1e-3  # rad, below this the ratio factor uses its Taylor series
 _LINEAR_DOGLEG = 1e-7  # rad, below this the arc interpolation is linear
 _MAX_DOGLEG = math.pi - 1e-6  # rad, an interval closer than this to a U-turn is refused
 _DLS_LENGTH = 30.0  # m, the course length of the dogleg-severity and build-rate unit
-SURVEY_COLUMNS = ("md_m", "inc_deg", "azi_deg")
 
 
 # --------------------------------------------------------------------------- pure geometry
@@ -403,62 +404,8 @@ class Trajectory:
 
 
 # --------------------------------------------------------------------------- survey file
-def read_survey_csv(path) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Read survey stations from a CSV file with a header row.
-
-    Required columns (any order, extra columns ignored): md_m (m), inc_deg (deg),
-    azi_deg (deg). Blank lines are skipped. Returns (md, inc_deg, azi_deg) as float64.
-    Raises ValueError for a missing file, missing columns, a non-numeric or non-finite
-    value (with its line number) and fewer than 2 stations.
-    """
-    p = Path(path)
-    if not p.is_file():
-        raise ValueError(f"survey file {str(p)!r} does not exist or is not a file")
-    try:
-        with p.open(newline="", encoding="utf-8-sig") as handle:
-            rows = list(csv.reader(handle))
-    except (OSError, UnicodeDecodeError, csv.Error) as exc:
-        raise ValueError(f"survey file {str(p)!r} cannot be read: {exc}") from None
-    numbered = [(n, row) for n, row in enumerate(rows, start=1) if any(c.strip() for c in row)]
-    if not numbered:
-        raise ValueError(f"survey file {str(p)!r} is empty (expected a header row)")
-    header_line, header = numbered[0]
-    names = [c.strip() for c in header]
-    missing = [c for c in SURVEY_COLUMNS if c not in names]
-    if missing:
-        raise ValueError(
-            f"survey file {str(p)!r}: missing column(s) {missing}; found columns {names}, "
-            f"expected {list(SURVEY_COLUMNS)} (extra columns are ignored)"
-        )
-    duplicated = [c for c in SURVEY_COLUMNS if names.count(c) > 1]
-    if duplicated:
-        raise ValueError(f"survey file {str(p)!r}: column(s) {duplicated} appear more than once")
-    index = [names.index(c) for c in SURVEY_COLUMNS]
-    values = []
-    for line, row in numbered[1:]:
-        record = []
-        for column, k in zip(SURVEY_COLUMNS, index):
-            text = row[k].strip() if k < len(row) else ""
-            try:
-                value = float(text)
-            except ValueError:
-                raise ValueError(
-                    f"survey file {str(p)!r} line {line}: column {column} has non-numeric "
-                    f"value {text!r}"
-                ) from None
-            if not math.isfinite(value):
-                raise ValueError(
-                    f"survey file {str(p)!r} line {line}: column {column} is not finite "
-                    f"({text!r})"
-                )
-            record.append(value)
-        values.append(record)
-    if len(values) < 2:
-        raise ValueError(
-            f"survey file {str(p)!r}: at least 2 stations are needed, found {len(values)}"
-        )
-    table = np.array(values, dtype=np.float64)
-    return table[:, 0].copy(), table[:, 1].copy(), table[:, 2].copy()
+# read_survey_csv(path) -> (md m, inc deg, azi deg): the survey CSV (md_m, inc_deg, azi_deg
+# columns), read by drillsim.fieldfile, the reader of every table drillsim is given.
 
 
 # --------------------------------------------------------------------------- sections
@@ -690,8 +637,5 @@ def trajectory_from_config(trajectory_cfg, base_dir) -> Trajectory:
         return Trajectory(_get(survey, "md"), _get(survey, "inclination"),
                           _get(survey, "azimuth"))
     if survey_file is not None:
-        path = Path(survey_file).expanduser()
-        if not path.is_absolute():
-            path = Path(base_dir) / path
-        return Trajectory(*read_survey_csv(path))
+        return Trajectory(*read_survey_csv(resolve_relative(survey_file, base_dir)))
     return Trajectory(*stations_from_sections(sections))
