@@ -14,12 +14,13 @@ from pathlib import Path
 
 from pydantic import ValidationError
 
-from drillsim.config.checks import cross_checks, resolve_file
+from drillsim.config.checks import cross_checks
 from drillsim.config.overrides import AppliedOverride, apply_overrides_collect
 from drillsim.config.schema import COMPONENT_TYPES, WellPlan
 from drillsim.config.schemainfo import allowed_keys, clean_loc, types_with_key
 from drillsim.config.yamlpos import PositionMap, join_path, parse_yaml, split_path
 from drillsim.errors import ConfigError, Problem
+from drillsim.paths import resolve_relative
 
 REQUIRED_SECTIONS = ("trajectory", "wellbore", "string", "operation")
 
@@ -41,7 +42,7 @@ class LoadedPlan:
         name = self.plan.trajectory.survey_file
         if name is None:
             return None
-        return resolve_file(name, self.base_dir).resolve()
+        return resolve_relative(name, self.base_dir).resolve()
 
     def annotate(self, error: ConfigError) -> ConfigError:
         """The same error with the plan's name and, where missing, each problem's line."""
