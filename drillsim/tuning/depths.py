@@ -37,6 +37,7 @@ def string_at_depth(plan, depth: float):
 
 def bundle_at_depth(plan, trajectory, depth: float, segment_length: float | None = None
                     ) -> SegmentBundle:
+    """The segment bundle of `string_at_depth(plan, depth)` with its bit at `depth` (m)."""
     return build_bundle(string_at_depth(plan, depth), trajectory, depth=depth,
                         segment_length=segment_length)
 
