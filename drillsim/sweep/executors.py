@@ -31,11 +31,11 @@ class SchedulerError(DrillsimError):
 
 
 def _case_runner() -> Callable[[dict], dict]:
-    """`drillsim.sweep.run_case`, looked up when the cases are handed out, so that it can be
-    replaced there (a test makes one case kill its worker this way)."""
-    import drillsim.sweep
+    """`drillsim.sweep.case.run_case`, looked up when the cases are handed out, so that it
+    can be replaced there (a test makes one case kill its worker this way)."""
+    from drillsim.sweep import case
 
-    return drillsim.sweep.run_case
+    return case.run_case
 
 
 def _apply(row: CaseRow, result: dict) -> None:

@@ -235,7 +235,10 @@ _RUN_CASE = sw.run_case
 
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="needs fork (Linux)")
 def test_a_case_that_kills_its_worker_fails_alone(tmp_path, monkeypatch):
-    monkeypatch.setattr(sw, "run_case", _crash_or_run)  # forked workers inherit it
+    import drillsim.sweep.case
+
+    # forked workers inherit it; the pool looks it up in drillsim.sweep.case per case
+    monkeypatch.setattr(drillsim.sweep.case, "run_case", _crash_or_run)
     grid = {"simulation.duration": [0.5], "operation.surface_rpm": [50, 60, 70, 80]}
     result = invoke("sweep", write_study(tmp_path, grid=grid), "--workers", "2", code=3)
     assert "the worker process running this case died" in result.stderr
