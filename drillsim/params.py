@@ -1,6 +1,7 @@
 """Validated well plan -> SI segment bundle (MODEL.md 3.1), built once.
 
-Conversions from plan units (deg, rpm, deg/30 m) to SI happen here and nowhere else.
+Plan units (deg) become SI (rad) here, with the factors of `drillsim.units`; the
+scalars of the machinery (rpm -> rad/s) are converted by `drillsim.parameters`.
 """
 
 from __future__ import annotations
@@ -13,9 +14,10 @@ import numpy as np
 from drillsim.config.schema import WellPlan
 from drillsim.segments import G_ACCEL, SegmentBundle
 from drillsim.trajectory import Trajectory, trajectory_from_config
+from drillsim.units import DEG_TO_RAD, RPM_TO_RAD_S
 
-DEG = math.pi / 180.0
-RPM = 2.0 * math.pi / 60.0  # rad/s per rpm
+# older name of drillsim.units.RPM_TO_RAD_S ((rad/s) per rpm), kept for existing imports
+RPM = RPM_TO_RAD_S
 
 MAX_SEGMENTS = 100_000  # more is a mistake (a 15 km string at 15 cm), and memory-bound
 
@@ -181,10 +183,10 @@ def build_bundle(plan: WellPlan, trajectory: Trajectory, depth: float | None = N
     cross = np.linalg.norm(np.cross(t_top, t_bot), axis=1)
     dogleg = np.arctan2(cross, cos_dl)
 
-    inc_top = np.asarray(top.inc_deg) * DEG
-    inc_bot = np.asarray(bottom.inc_deg) * DEG
-    azi_top = np.asarray(top.azi_deg) * DEG
-    azi_bot = np.asarray(bottom.azi_deg) * DEG
+    inc_top = np.asarray(top.inc_deg) * DEG_TO_RAD
+    inc_bot = np.asarray(bottom.inc_deg) * DEG_TO_RAD
+    azi_top = np.asarray(top.azi_deg) * DEG_TO_RAD
+    azi_bot = np.asarray(bottom.azi_deg) * DEG_TO_RAD
     # azimuth is undefined on a vertical station: take the other end's
     azi_top = np.where(inc_top < 1e-9, azi_bot, azi_top)
     azi_bot = np.where(inc_bot < 1e-9, azi_top, azi_bot)
@@ -224,8 +226,8 @@ def build_bundle(plan: WellPlan, trajectory: Trajectory, depth: float | None = N
 
     return SegmentBundle(
         md_top=md_top, md_bottom=md_bottom, length=span,
-        inc_top=inc_top, inc_bottom=inc_bot, inc_mean=np.asarray(mid.inc_deg) * DEG,
-        azi_top=azi_top, azi_bottom=azi_bot, azi_mean=np.asarray(mid.azi_deg) * DEG,
+        inc_top=inc_top, inc_bottom=inc_bot, inc_mean=np.asarray(mid.inc_deg) * DEG_TO_RAD,
+        azi_top=azi_top, azi_bottom=azi_bot, azi_mean=np.asarray(mid.azi_deg) * DEG_TO_RAD,
         dinc=inc_bot - inc_top, dazi=_wrap_pi(azi_bot - azi_top), dogleg=dogleg,
         tvd_bottom=np.asarray(bottom.tvd, dtype=float),
         od=od, id=bore, area=area, polar_moment=polar, contact_radius=r_c,

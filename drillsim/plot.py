@@ -2,12 +2,10 @@
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 from drillsim.summary import RunFileError, open_run
-
-RPM = 60.0 / (2.0 * math.pi)
+from drillsim.units import RAD_S_TO_RPM
 
 
 def plot_run(path: Path | str, output: Path | str) -> Path:
@@ -27,7 +25,7 @@ def plot_run(path: Path | str, output: Path | str) -> Path:
         if t.size == 0:
             raise RunFileError(f"{path} holds no samples")
         series = [
-            ("bit/angular_velocity", RPM, "bit speed (rpm)"),
+            ("bit/angular_velocity", RAD_S_TO_RPM, "bit speed (rpm)"),
             ("bit/weight_on_bit", 1e-3, "WOB (kN)"),
             ("bit/torque_on_bit", 1e-3, "TOB (kN m)"),
             ("surface/hookload", 1e-3, "hookload (kN)"),

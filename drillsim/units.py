@@ -3,8 +3,13 @@
 Every scalar in a well plan may be a plain number or a string with units. Plain numbers
 are read in the field's *plan unit*: SI for everything, except survey angles (deg),
 rotary speeds (rpm) and build/turn rates (deg/30 m), which follow drilling practice.
-`to_plan_unit` returns a float in that plan unit; `drillsim.params` converts the plan
-units to strict SI (rad, rad/s) once, when the parameter bundle is built.
+`to_plan_unit` returns a float in that plan unit; the parameter builders
+(`drillsim.params`, `drillsim.parameters`) convert the plan units to strict SI (rad,
+rad/s) with the factors below, once, when the model is built.
+
+The conversion factors of the program live here and nowhere else. Each name says which
+way it converts (`RPM_TO_RAD_S` multiplies a value in rpm to give rad/s), so no module
+needs a private `RPM` whose direction the reader has to guess.
 """
 
 from __future__ import annotations
@@ -14,6 +19,14 @@ import re
 from functools import lru_cache
 
 import pint
+
+# --------------------------------------------------------------------------- factors
+# rad per deg:  a [rad] = a [deg] * pi / 180
+DEG_TO_RAD = math.pi / 180.0
+# (rad/s) per rpm:  omega [rad/s] = N [rpm] * 2 pi / 60
+RPM_TO_RAD_S = 2.0 * math.pi / 60.0
+# rpm per (rad/s):  N [rpm] = omega [rad/s] * 60 / (2 pi)  (for display)
+RAD_S_TO_RPM = 60.0 / (2.0 * math.pi)
 
 _DEFINITIONS = [
     "ppg = pound / gallon",
