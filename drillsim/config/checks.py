@@ -58,10 +58,11 @@ def _default(model: type[BaseModel] | None, name: str) -> object:
     return info.get_default(call_default_factory=True)
 
 
-def resolve_file(name: str, base_dir: Path) -> Path:
-    """A file named in a plan: relative names resolve against the plan's folder."""
+def resolve_file(name: str, base_dir: Path | str | None) -> Path:
+    """A file named in a plan: relative names resolve against the plan's folder
+    (`base_dir`; None: the current folder)."""
     path = Path(name).expanduser()
-    return path if path.is_absolute() else Path(base_dir) / path
+    return path if path.is_absolute() or base_dir is None else Path(base_dir) / path
 
 
 class _Checker:
