@@ -16,7 +16,7 @@ from pydantic import ValidationError
 
 from drillsim.config.checks import cross_checks, resolve_file
 from drillsim.config.overrides import AppliedOverride, apply_overrides_collect
-from drillsim.config.schema import COMPONENT_TYPES, WellPlan
+from drillsim.config.schema import COMPONENT_TYPES, MATERIAL_OVERRIDE_KEYS, WellPlan
 from drillsim.config.schemainfo import allowed_keys, clean_loc, types_with_key
 from drillsim.config.yamlpos import PositionMap, join_path, parse_yaml, split_path
 from drillsim.errors import ConfigError, Problem
@@ -110,13 +110,18 @@ def _problem_from_error(error: dict, positions: PositionMap) -> Problem:
         allowed = allowed_keys(where.parent)
         owner = f" for a {where.tag}" if where.tag else ""
         guess = _did_you_mean(key, allowed)
-        if guess:
+        others = [t for t in types_with_key(where.union, key) if t != where.tag]
+        if where.tag == "bit" and key in MATERIAL_OVERRIDE_KEYS:
+            message = (f"a bit takes no material override ('{key}'): it is the boundary at "
+                       "the end of the string, with no section of its own; remove it (the "
+                       "bit's weight is its 'mass'; material overrides belong on the "
+                       "tubular components)")
+        elif guess:
             message = f"unknown key '{key}'{owner}; did you mean '{guess}'?"
         else:
             message = f"unknown key '{key}'{owner}; allowed keys: " + ", ".join(allowed)
-        others = [t for t in types_with_key(where.union, key) if t != where.tag]
-        if others and not guess:
-            message += f" ('{key}' is a key of " + ", ".join(others) + ")"
+            if others:
+                message += f" ('{key}' is a key of " + ", ".join(others) + ")"
     elif kind == "missing":
         message = f"missing required field '{path[-1]}'" if path else "missing required field"
     elif kind == "union_tag_invalid":

@@ -9,7 +9,14 @@ from __future__ import annotations
 
 from typing import Annotated, Literal, Union
 
-from pydantic import BaseModel, BeforeValidator, ConfigDict, Field
+from pydantic import (
+    BaseModel,
+    BeforeValidator,
+    ConfigDict,
+    Field,
+    ValidationInfo,
+    field_validator,
+)
 
 from drillsim.units import UnitParseError, to_plan_unit
 
@@ -47,6 +54,7 @@ NonNegForce = _q("force", Field(ge=0))
 PositiveTime = _q("time", Field(gt=0))
 NonNegTime = _q("time", Field(ge=0))
 NonNegSpeed = _q("speed", Field(ge=0))
+PositiveSpeed = _q("speed", Field(gt=0))
 RotarySpeed = _q("rotary_speed")
 NonNegFlow = _q("flow_rate", Field(ge=0))
 NonNegFrequency = _q("frequency", Field(ge=0))
@@ -98,9 +106,77 @@ class Trajectory(Strict):
 
 
 # --------------------------------------------------------------------------- wellbore
+FRICTION_LAWS = ("element", "stribeck", "threshold")
+# the keys that belong to each law, beyond static and kinetic
+FRICTION_LAW_KEYS: dict[str, tuple[str, ...]] = {
+    "element": (),
+    "stribeck": ("stribeck_speed", "stribeck_exponent"),
+    "threshold": ("threshold_speed",),
+}
+DEFAULT_STRIBECK_EXPONENT = 1.0  # delta = 1: the exponential Stribeck curve
+# v_t [DEF]: 1 mm/s. Below the slowest sliding the model must resolve (slide drilling
+# advances the string at the ROP, 3-10 mm/s, MODEL.md 1.2), so a sliding string is not
+# held; above the speed change of one time step at wall-friction accelerations
+# (mu g ~ 3 m/s2 x dt 1e-4 s = 3e-4 m/s), so a step cannot jump across the band; and ten
+# times the element's stick band v_b = 1e-4 m/s, the width of a Karnopp band. At the
+# tool-joint radius (0.08 m) it is 0.0125 rad/s of rotation; a rotary 0.1 rad/s band
+# (8 mm/s at that radius) would hold a string sliding at a typical ROP.
+DEFAULT_THRESHOLD_SPEED = 1.0e-3
+
+
 class Friction(Strict):
+    """Wall friction of a section: coefficients and the low-speed law
+    (docs/theory/friction.md section 11).
+
+    `element` (default): the self-contained stick-slip element of MODEL.md 1.2/1.3.
+    `stribeck`: sliding friction falls from mu_s to mu_k as the sliding speed v grows,
+    mu(v) = mu_k + (mu_s - mu_k) exp(-(|v| / v_s)^delta), with v_s = stribeck_speed
+    (required: no value is known for a drillstring against rock or casing) and
+    delta = stribeck_exponent (default 1).
+    `threshold`: below threshold_speed v_t the contact can hold up to mu_s N (the force
+    needed to keep it at rest); above it the force is mu_k N. Default v_t = 1 mm/s
+    (DEFAULT_THRESHOLD_SPEED: below the ROP of slide drilling, above the speed change of
+    one time step). A key of another law is an error.
+    """
+
     static: Annotated[float, Field(ge=0, le=2)]
     kinetic: Annotated[float, Field(ge=0, le=2)]
+    law: Literal["element", "stribeck", "threshold"] = Field(
+        "element", description="low-speed law: element (stick-slip element, default), "
+        "stribeck (mu falls from mu_s to mu_k with speed) or threshold (holds below "
+        "threshold_speed)")
+    stribeck_speed: PositiveSpeed | None = Field(
+        None, description="stribeck: Stribeck speed v_s, m/s (required with law: stribeck)")
+    stribeck_exponent: Annotated[float, Field(gt=0)] | None = Field(
+        None, description="stribeck: exponent delta of (|v|/v_s)^delta; default 1")
+    threshold_speed: PositiveSpeed | None = Field(
+        None, description="threshold: speed below which friction holds up to mu_s N, "
+        "m/s; default 1e-3 (1 mm/s, below the ROP of slide drilling)")
+
+    @field_validator("stribeck_speed", "stribeck_exponent", "threshold_speed")
+    @classmethod
+    def _key_of_the_law(cls, value: float | None, info: ValidationInfo) -> float | None:
+        """A key of another law is an error; a missing key of this law gets its default
+        (or, for stribeck_speed, which has none, an error)."""
+        law = info.data.get("law")
+        key = info.field_name
+        if law is None:  # the law itself is invalid and reported: nothing to compare
+            return value
+        if key not in FRICTION_LAW_KEYS[law]:
+            if value is None:
+                return None
+            owner = next(name for name, keys in FRICTION_LAW_KEYS.items() if key in keys)
+            raise ValueError(f"{key} belongs to law: {owner}, but this section has law: "
+                             f"{law}; remove {key} or set law: {owner}")
+        if value is not None:
+            return value
+        if key == "stribeck_exponent":
+            return DEFAULT_STRIBECK_EXPONENT
+        if key == "threshold_speed":
+            return DEFAULT_THRESHOLD_SPEED
+        raise ValueError("law: stribeck needs stribeck_speed, the speed v_s of "
+                         "mu(v) = mu_k + (mu_s - mu_k) exp(-(|v| / v_s)^delta), e.g. "
+                         "'0.01 m/s' or '36 m/h'; it has no default")
 
 
 class WellboreSection(Strict):
@@ -119,9 +195,15 @@ class Fluid(Strict):
 
 
 class Material(Strict):
+    """The string's material; a tubular component may override each value for itself."""
+
     youngs_modulus: PositiveModulus = 207e9
     shear_modulus: PositiveModulus = 79.3e9
     density: PositiveDensity = 7850.0
+
+
+# the material keys a tubular component may give for itself (never the bit)
+MATERIAL_OVERRIDE_KEYS = ("youngs_modulus", "shear_modulus", "density")
 
 
 # --------------------------------------------------------------------------- string
@@ -134,6 +216,17 @@ class _Tubular(Strict):
     )
     tool_joint_od: PositiveLength | None = None
     name: str | None = None
+    # per-component material (non-magnetic collars, aluminium or titanium pipe)
+    youngs_modulus: PositiveModulus | None = Field(
+        None, description="overrides material.youngs_modulus for this component: its "
+        "axial stiffness E A / L")
+    shear_modulus: PositiveModulus | None = Field(
+        None, description="overrides material.shear_modulus for this component: its "
+        "torsional stiffness G I_p / L")
+    density: PositiveDensity | None = Field(
+        None, description="overrides material.density for this component: its default "
+        "linear mass rho A, its rotational inertia rho I_p L (times m' / (rho A)) and its "
+        "buoyancy factor 1 - rho_mud / rho")
 
 
 class DrillPipe(_Tubular):
@@ -300,6 +393,11 @@ class Simulation(Strict):
     torsional_damping_per_length: _q("damping_torsional_per_length", Field(ge=0)) = 0.05
     internal_mud_inertia: bool = True
     normal_force_tension: Literal["average", "above"] = "average"
+    normal_force_model: Literal["soft_string", "weight_only"] = Field(
+        "soft_string", description="soft_string: wall force from the tension x curvature "
+        "terms and the buoyed weight (MODEL.md 2.1); weight_only: the buoyed weight "
+        "component W sin(a) alone, no tension x curvature term, the simplification of "
+        "several published models, for side-by-side comparisons")
 
 
 class WellPlan(Strict):
