@@ -2,6 +2,25 @@
 
 Plan units (deg) become SI (rad) here, with the factors of `drillsim.units`; the
 scalars of the machinery (rpm -> rad/s) are converted by `drillsim.parameters`.
+
+Material. Each tubular component has its own Young's modulus E, shear modulus G and
+density rho: the plan's `material`, unless the component overrides them (a
+non-magnetic collar, aluminium or titanium pipe). The bit, a rigid boundary with no
+section, always takes the plan's material. The density enters where a material density
+is physically needed, and only there:
+
+- the default linear mass m' = rho A of a tubular without `linear_mass` (with
+  `linear_mass` given, m' is that value: tool joints and upsets included);
+- the rotational inertia J = rho I_p L (m' / (rho A)): the polar inertia of the tube
+  scaled by the ratio of the actual linear mass to the plain tube's; with `linear_mass`
+  given, rho cancels (J = m' I_p L / A), so a density override changes J only through
+  the default m';
+- the buoyancy factor 1 - rho_mud / rho of the segment's weight: the displaced volume
+  is the mass over the material density, so a light alloy pipe loses more of its weight
+  in mud than steel of the same mass (the bit keeps the plan material's factor).
+
+E and G enter the springs k_a = E A / L and k_t = G I_p / L of the component's segments
+(a shock tool's own spring rate still replaces its axial stiffness).
 """
 
 from __future__ import annotations
@@ -12,6 +31,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from drillsim.config.schema import WellPlan
+from drillsim.kernels.friction_laws import (
+    FRICTION_LAW_ELEMENT,
+    FRICTION_LAW_STRIBECK,
+    FRICTION_LAW_THRESHOLD,
+)
 from drillsim.segments import G_ACCEL, SegmentBundle
 from drillsim.trajectory import Trajectory, trajectory_from_config
 from drillsim.units import DEG_TO_RAD, RPM_TO_RAD_S
@@ -22,6 +46,13 @@ RPM = RPM_TO_RAD_S
 MAX_SEGMENTS = 100_000  # more is a mistake (a 15 km string at 15 cm), and memory-bound
 
 DEFAULT_FRICTION = {"cased": (0.24, 0.20), "open": (0.30, 0.25)}  # MODEL.md 9 [DEF]
+
+# `wellbore[i].friction.law` -> the code of drillsim.kernels.friction_laws
+FRICTION_LAW_CODES = {
+    "element": FRICTION_LAW_ELEMENT,
+    "stribeck": FRICTION_LAW_STRIBECK,
+    "threshold": FRICTION_LAW_THRESHOLD,
+}
 
 
 @dataclass
@@ -36,6 +67,9 @@ class PlacedComponent:
     id: float
     linear_mass: float  # kg/m
     contact_radius: float  # m
+    youngs_modulus: float  # Pa, the component's (the plan's material unless overridden)
+    shear_modulus: float  # Pa
+    density: float  # kg/m3
 
 
 def hole_depth(plan: WellPlan) -> float:
@@ -64,8 +98,30 @@ def section_friction(section) -> tuple[float, float]:
     return DEFAULT_FRICTION[section.type]
 
 
+def section_friction_law(section) -> tuple[float, float, float, float]:
+    """(law code, stribeck_speed m/s, stribeck_exponent, threshold_speed m/s) of a
+    section; 0 for a parameter its law does not use."""
+    friction = section.friction
+    if friction is None:
+        return FRICTION_LAW_ELEMENT, 0.0, 0.0, 0.0
+    return (FRICTION_LAW_CODES[friction.law], float(friction.stribeck_speed or 0.0),
+            float(friction.stribeck_exponent or 0.0), float(friction.threshold_speed or 0.0))
+
+
 def component_length(component) -> float:
     return float(component.length)
+
+
+def component_material(plan: WellPlan, component) -> tuple[float, float, float]:
+    """(E, G, rho) of a component: its own values where given, else the plan's material.
+    The bit has no override: it always gets the plan's material."""
+    material = plan.material
+
+    def own(name: str) -> float:
+        value = getattr(component, name, None)
+        return float(value if value is not None else getattr(material, name))
+
+    return own("youngs_modulus"), own("shear_modulus"), own("density")
 
 
 def place_string(plan: WellPlan, depth: float | None = None) -> list[PlacedComponent]:
@@ -87,6 +143,7 @@ def place_string(plan: WellPlan, depth: float | None = None) -> list[PlacedCompo
     placed = []
     md = 0.0
     for index, (component, length) in enumerate(zip(plan.string, lengths)):
+        E, G, rho = component_material(plan, component)
         if component.type == "bit":
             od = float(component.diameter)
             bore = 0.0
@@ -100,8 +157,8 @@ def place_string(plan: WellPlan, depth: float | None = None) -> list[PlacedCompo
             od = float(component.od)
             bore = float(component.id or 0.0)
             area = math.pi / 4 * (od**2 - bore**2)
-            # default linear mass: the steel tube
-            linear_mass = float(component.linear_mass or rho_s * area)
+            # default linear mass: the tube of the component's material, m' = rho A
+            linear_mass = float(component.linear_mass or rho * area)
             if component.type == "stabilizer":
                 blade = component.blade_diameter
                 if blade is None:
@@ -112,7 +169,7 @@ def place_string(plan: WellPlan, depth: float | None = None) -> list[PlacedCompo
             else:
                 contact_radius = od / 2
         placed.append(PlacedComponent(index, component.type, md, md + length, od, bore,
-                                      linear_mass, contact_radius))
+                                      linear_mass, contact_radius, E, G, rho))
         md += length
     return placed
 
@@ -131,8 +188,6 @@ def build_bundle(plan: WellPlan, trajectory: Trajectory, depth: float | None = N
     """
     seg_len = float(segment_length or plan.simulation.segment_length)
     placed = place_string(plan, depth)
-    E = plan.material.youngs_modulus
-    G = plan.material.shear_modulus
     rho_s = plan.material.density
     rho_f = plan.fluid.density
     include_mud = plan.simulation.internal_mud_inertia
@@ -173,6 +228,10 @@ def build_bundle(plan: WellPlan, trajectory: Trajectory, depth: float | None = N
     lin_mass = np.array([r[0].linear_mass for r in rows])
     r_c = np.array([r[0].contact_radius for r in rows])
     comp_index = np.array([r[0].index for r in rows], dtype=np.int64)
+    # material of each segment's component
+    E = np.array([r[0].youngs_modulus for r in rows])
+    G = np.array([r[0].shear_modulus for r in rows])
+    rho = np.array([r[0].density for r in rows])
 
     top = trajectory.at(md_top)
     bottom = trajectory.at(md_bottom)
@@ -197,8 +256,8 @@ def build_bundle(plan: WellPlan, trajectory: Trajectory, depth: float | None = N
     mass_steel = lin_mass * stiff_len
     mud_inside = rho_f * np.pi / 4 * bore**2 * stiff_len if include_mud else 0.0 * stiff_len
     mass = mass_steel + mud_inside
-    # J = rho_s I_p L, weighted by the tool-joint mass ratio m' / (rho_s A)
-    inertia = rho_s * polar * stiff_len * (lin_mass / (rho_s * area))
+    # J = rho I_p L, weighted by the tool-joint mass ratio m' / (rho A)
+    inertia = rho * polar * stiff_len * (lin_mass / (rho * area))
     mass[-1] += extra_mass
     mass_steel[-1] += extra_mass
     inertia[-1] += extra_inertia
@@ -212,9 +271,15 @@ def build_bundle(plan: WellPlan, trajectory: Trajectory, depth: float | None = N
         if component.type == "shock_tool" and getattr(component, "stiffness", None):
             rows_of = comp_index == index
             k_axial[rows_of] = component.stiffness * rows_of.sum()
-    # W_air = m' g L ;  W_b = W_air (1 - rho_f / rho_s)  (same mud inside and outside)
+    # W_air = m' g L ;  W_b = W_air (1 - rho_f / rho)  (same mud inside and outside)
     weight_air = mass_steel * G_ACCEL
-    weight_buoyed = weight_air * (1.0 - rho_f / rho_s)
+    weight_buoyed = weight_air * (1.0 - rho_f / rho)
+    if bit is not None and rho[-1] != rho_s:
+        # the bit (plan material) sits on a component of another density: each part of
+        # the last node's weight takes its own buoyancy factor
+        tubular_air = lin_mass[-1] * stiff_len[-1] * G_ACCEL
+        bit_air = extra_mass * G_ACCEL
+        weight_buoyed[-1] = tubular_air * (1.0 - rho_f / rho[-1]) + bit_air * (1.0 - rho_f / rho_s)
     _check_segments(plan, comp_index, md_top, md_bottom, stiff_len,
                     mass=mass, inertia=inertia, axial_stiffness=k_axial,
                     torsional_stiffness=k_torsion, buoyed_weight=weight_buoyed)
@@ -223,6 +288,7 @@ def build_bundle(plan: WellPlan, trajectory: Trajectory, depth: float | None = N
     hole = np.array([section_diameter(s) for s in sections])
     cased = np.array([1.0 if s.type == "cased" else 0.0 for s in sections])
     fr = np.array([section_friction(s) for s in sections])
+    law = np.array([section_friction_law(s) for s in sections]).reshape(-1, 4)
 
     return SegmentBundle(
         md_top=md_top, md_bottom=md_bottom, length=span,
@@ -235,10 +301,14 @@ def build_bundle(plan: WellPlan, trajectory: Trajectory, depth: float | None = N
         mass=mass, mass_steel=mass_steel, inertia=inertia, k_axial=k_axial, k_torsion=k_torsion,
         weight_air=weight_air, weight_buoyed=weight_buoyed, component_index=comp_index,
         component_types=[c.type for c in plan.string],
-        fluid_density=rho_f, fluid_viscosity=plan.fluid.viscosity, youngs_modulus=E,
-        shear_modulus=G, steel_density=rho_s, gravity=G_ACCEL,
+        fluid_density=rho_f, fluid_viscosity=plan.fluid.viscosity,
+        youngs_modulus=plan.material.youngs_modulus,
+        shear_modulus=plan.material.shear_modulus, steel_density=rho_s, gravity=G_ACCEL,
         bit_depth=float(md_bottom[-1]), hole_depth=hole_depth(plan),
         bit_diameter=float(bit.od) if bit is not None else float(od[-1]),
+        friction_law=law[:, 0].copy(), stribeck_speed=law[:, 1].copy(),
+        stribeck_exponent=law[:, 2].copy(), threshold_speed=law[:, 3].copy(),
+        segment_youngs_modulus=E, segment_shear_modulus=G, segment_density=rho,
     )
 
 

@@ -9,6 +9,12 @@ of a uniform pipe this is exactly the fixed-free chain of MODEL.md V6.
 
 All angles in rad, everything else SI. Built once by `drillsim.params.build_bundle` and
 reused by sweeps and fits, which replace fields (e.g. friction) without re-parsing.
+
+Material: the scalars `youngs_modulus`, `shear_modulus`, `steel_density` are the plan's
+`material`; a tubular component may override each for itself, so the per-segment values
+(`segment_youngs_modulus`, ...) are what the stiffness, inertia and buoyancy of each
+segment were computed with. A bundle built without them (tests, benchmarks) gets the
+scalars on every segment, and the element friction law everywhere.
 """
 
 from __future__ import annotations
@@ -66,6 +72,28 @@ class SegmentBundle:
     bit_depth: float = 0.0  # m MD of the bit (bottom of the last segment)
     hole_depth: float = 0.0  # m MD
     bit_diameter: float = 0.0  # m
+    # wall-friction law per segment, from its section (codes of
+    # drillsim.kernels.friction_laws; the parameters are 0 where the law does not use them)
+    friction_law: np.ndarray | None = None
+    stribeck_speed: np.ndarray | None = None  # m/s, v_s of the stribeck law
+    stribeck_exponent: np.ndarray | None = None  # delta of the stribeck law
+    threshold_speed: np.ndarray | None = None  # m/s, v_t of the threshold law
+    # material per segment: the plan's material unless the component overrides it
+    segment_youngs_modulus: np.ndarray | None = None  # Pa, in k_a = E A / L
+    segment_shear_modulus: np.ndarray | None = None  # Pa, in k_t = G I_p / L
+    segment_density: np.ndarray | None = None  # kg/m3, in m' = rho A, J and the buoyancy
+
+    def __post_init__(self) -> None:
+        n = self.n
+        # zeros: the element law (FRICTION_LAW_ELEMENT = 0.0) with no law parameters
+        for name in ("friction_law", "stribeck_speed", "stribeck_exponent", "threshold_speed"):
+            if getattr(self, name) is None:
+                setattr(self, name, np.zeros(n))
+        for name, scalar in (("segment_youngs_modulus", self.youngs_modulus),
+                             ("segment_shear_modulus", self.shear_modulus),
+                             ("segment_density", self.steel_density)):
+            if getattr(self, name) is None:
+                setattr(self, name, np.full(n, float(scalar)))
 
     @property
     def n(self) -> int:
