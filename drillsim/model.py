@@ -25,7 +25,12 @@ from drillsim.parameters.rig import rig_parameters
 from drillsim.parameters.string_chain import chain_scalars, node_parameters
 from drillsim.parameters.top_drive import top_drive_parameters
 from drillsim.parameters.wall_contact import wall_contact_parameters
-from drillsim.params import build_bundle
+from drillsim.params import (
+    FRICTION_LAW_CODES,
+    build_bundle,
+    component_material,
+    section_friction_law,
+)
 from drillsim.segments import SegmentBundle
 from drillsim.trajectory import Trajectory
 
@@ -60,6 +65,9 @@ class Model:
     off_bottom_hookload: float = 0.0
     bit_stuck_speed: float = 0.05  # rad/s, below which the bit counts as stuck
     notes: list[str] = field(default_factory=list)
+    # simulation.normal_force_model: "soft_string" (MODEL.md 2.1) or "weight_only"
+    # (N = W sin a); not yet read by the kernels (drillsim.parameters.wall_contact)
+    normal_force_model: str = "soft_string"
 
     @property
     def n(self) -> int:
@@ -84,9 +92,40 @@ class Model:
             "segment_k_axial": self.bundle.k_axial.tolist(),
             "segment_k_torsion": self.bundle.k_torsion.tolist(),
             "segment_mu_kinetic": self.bundle.mu_kinetic.tolist(),
+            "friction_law_codes": dict(FRICTION_LAW_CODES),
+            "segment_friction_law": self.bundle.friction_law.tolist(),
+            "segment_stribeck_speed": self.bundle.stribeck_speed.tolist(),
+            "segment_stribeck_exponent": self.bundle.stribeck_exponent.tolist(),
+            "segment_threshold_speed": self.bundle.threshold_speed.tolist(),
+            "segment_youngs_modulus": self.bundle.segment_youngs_modulus.tolist(),
+            "segment_shear_modulus": self.bundle.segment_shear_modulus.tolist(),
+            "segment_density": self.bundle.segment_density.tolist(),
+            **resolved_variants(self.plan),
             "references": REFERENCES,
             "notes": self.notes,
         }
+
+
+def resolved_variants(plan: WellPlan) -> dict:
+    """The wall-friction law of each wellbore section, the normal-force model and the
+    material of each component, with every default filled in, SI (for the HDF5
+    resolved parameters and `drillsim validate --json`)."""
+    sections = []
+    for index, section in enumerate(plan.wellbore):
+        _, v_s, delta, v_t = section_friction_law(section)
+        law = section.friction.law if section.friction is not None else "element"
+        sections.append({"section": index, "law": law, "stribeck_speed": v_s,
+                         "stribeck_exponent": delta, "threshold_speed": v_t})
+    materials = []
+    for index, component in enumerate(plan.string):
+        E, G, rho = component_material(plan, component)
+        materials.append({"component": index, "type": component.type, "youngs_modulus": E,
+                          "shear_modulus": G, "density": rho})
+    return {
+        "normal_force_model": plan.simulation.normal_force_model,
+        "section_friction_laws": sections,
+        "component_materials": materials,
+    }
 
 
 TD_MODELS = {"prescribed": 0.0, "induction": 1.0}
@@ -166,7 +205,8 @@ def build_model(plan: WellPlan, trajectory: Trajectory, bundle: SegmentBundle | 
                  fs0=start.fs0, mode=op.mode, bit_model=bit_model, agitator_node=agitator_node,
                  motor=motor, static_wob=start.static_wob,
                  off_bottom_hookload=start.off_bottom_hookload,
-                 bit_stuck_speed=bit_stuck_speed(plan), notes=[])
+                 bit_stuck_speed=bit_stuck_speed(plan), notes=[],
+                 normal_force_model=plan.simulation.normal_force_model)
 
 
 def _block_mode(mode: str) -> float:

@@ -1,7 +1,8 @@
 """Wall contact: the stick-slip friction element and the settings of the normal force.
 
 MODEL.md 1.2, 1.3 and 2; docs/theory/friction.md and docs/theory/normal_force.md. The
-per-segment coefficients and contact radii come from the bundle (drillsim.params).
+per-segment coefficients, contact radii and friction laws come from the bundle
+(drillsim.params).
 """
 
 from __future__ import annotations
@@ -10,6 +11,7 @@ import numpy as np
 
 from drillsim import layout as L
 from drillsim.config.schema import WellPlan
+from drillsim.errors import ConfigError, Problem
 from drillsim.segments import SegmentBundle
 
 
@@ -26,3 +28,30 @@ def wall_contact_parameters(plan: WellPlan, bundle: SegmentBundle, NP: np.ndarra
     SP[L.SP_ZETA_A] = sim.asperity_damping_ratio
     SP[L.SP_COUPLING] = 0.0 if sim.friction_coupling == "resultant" else 1.0
     SP[L.SP_NF_AVG] = 1.0 if sim.normal_force_tension == "average" else 0.0
+    refuse_unwired_laws(plan)
+
+
+def refuse_unwired_laws(plan: WellPlan) -> None:
+    """The friction laws `stribeck` and `threshold` and the normal-force model
+    `weight_only` are in the plan and the bundle (`SegmentBundle.friction_law` ...,
+    `Model.normal_force_model`) but not yet in the kernels: a plan that asks for them
+    is refused (ConfigError, exit 2) instead of running with the element and the soft
+    string."""
+    # WIRE: kernels -- replace this refusal by the NP rows / SP entries of the new laws
+    # (bundle.friction_law, stribeck_speed, stribeck_exponent, threshold_speed;
+    # plan.simulation.normal_force_model) once the kernels implement them.
+    problems = []
+    for index, section in enumerate(plan.wellbore):
+        law = section.friction.law if section.friction is not None else "element"
+        if law != "element":
+            problems.append(Problem(
+                f"wellbore.{index}.friction.law",
+                f"the {law} friction law is not implemented yet in the dynamic model "
+                f"(the schema accepts it, the kernels do not run it); use law: element"))
+    if plan.simulation.normal_force_model != "soft_string":
+        problems.append(Problem(
+            "simulation.normal_force_model",
+            f"the {plan.simulation.normal_force_model} normal-force model is not "
+            f"implemented yet in the dynamic model; use normal_force_model: soft_string"))
+    if problems:
+        raise ConfigError(problems)
