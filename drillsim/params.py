@@ -336,9 +336,9 @@ def _check_segments(plan: WellPlan, comp_index, md_top, md_bottom, stiff_len, **
         raise ValueError(f"{where}: the segment has no length at this depth (string.{c}.length "
                          f"= {plan.string[c].length:.6g} m is too short); make it longer")
     value = arrays[what.replace(" ", "_")][i]
-    raise ValueError(f"{where}: its {what} is {value:.6g}; check string.{c}.length, od, id and "
-                     "linear_mass, and the material and fluid values (too small or too large "
-                     "for the model)")
+    raise ValueError(f"{where}: its {what} is {value:.6g}; check string.{c}.length, od, id, "
+                     "linear_mass and its material overrides, and the material and fluid "
+                     "values (too small or too large for the model)")
 
 
 def bundle_from_loaded(loaded, **kwargs) -> tuple[SegmentBundle, Trajectory]:
