@@ -29,6 +29,7 @@ import numpy as np
 
 from drillsim.config.loader import LoadedPlan, load_plan, load_plan_text
 from drillsim.errors import ConfigError, FieldDataError, OutputError, Problem
+from drillsim.model import resolved_variants
 from drillsim.modes import axial_frequencies, torsional_frequencies
 from drillsim.params import build_bundle, hole_depth
 from drillsim.stability import step_limit
@@ -118,6 +119,7 @@ def validate(plan: PlanLike, overrides: Sequence[str] | None = None) -> dict:
         "natural_frequencies_torsional": torsional,
         "stable_time_step": limit.stable_time_step,
         "default_time_step": limit.default_dt,
+        **resolved_variants(plan),
     }
 
 

@@ -16,6 +16,7 @@ import numpy as np
 from drillsim import layout as L
 from drillsim.config.operating_point import check_operating_point
 from drillsim.config.schema import WellPlan
+from drillsim.fieldfile import read_force_table
 from drillsim.parameters.agitator import agitator_parameters, force_table_path, with_force_table
 from drillsim.parameters.bit_rock import bit_rock_parameters, bit_stuck_speed
 from drillsim.parameters.initial_state import initial_state
@@ -130,40 +131,6 @@ def resolved_variants(plan: WellPlan) -> dict:
 
 TD_MODELS = {"prescribed": 0.0, "induction": 1.0}
 TD_CONTROLS = {"none": 0.0, "pi": 1.0, "soft_torque": 2.0}
-
-
-def read_force_table(path) -> tuple[np.ndarray, np.ndarray]:
-    """An agitator force-time table: CSV with `time_s` and `force_kN` (or `force_N`).
-
-    One period (or several), times increasing; returned in s and N.
-    """
-    import csv
-
-    from drillsim.errors import ConfigError, Problem
-
-    where = "string.agitator.force_table"
-    try:
-        with open(path, newline="", encoding="utf-8") as fh:
-            rows = list(csv.DictReader(fh))
-    except OSError as exc:
-        raise ConfigError([Problem(where, f"cannot read {path}: {exc}")]) from None
-    if not rows:
-        raise ConfigError([Problem(where, f"{path} has no rows")])
-    header = list(rows[0].keys())
-    scale = {"force_kN": 1e3, "force_N": 1.0}
-    force_col = next((c for c in scale if c in header), None)
-    if "time_s" not in header or force_col is None:
-        raise ConfigError([Problem(where, f"{path} needs columns time_s and force_kN (or force_N); "
-                                          f"found {', '.join(header)}")])
-    try:
-        t = np.array([float(r["time_s"]) for r in rows])
-        f = np.array([float(r[force_col]) for r in rows]) * scale[force_col]
-    except (TypeError, ValueError) as exc:
-        raise ConfigError([Problem(where, f"{path}: non-numeric value ({exc})")]) from None
-    if t.size < 2 or np.any(np.diff(t) <= 0) or not np.all(np.isfinite(f)):
-        raise ConfigError([Problem(where, f"{path}: need at least 2 rows with strictly "
-                                          f"increasing time_s and finite forces")])
-    return t, f
 
 
 def build_model(plan: WellPlan, trajectory: Trajectory, bundle: SegmentBundle | None = None,

@@ -96,36 +96,35 @@ def test_survey_bad_value_names_its_line(tmp_path):
 
 
 # --------------------------------------------------------------------------- force table
-def test_force_table_is_read_as_the_run_reads_it():
-    from drillsim.model import read_force_table as run_reader
-
+def test_force_table_is_read_in_seconds_and_newtons():
     t, f = read_force_table(FORCE_TABLE)
-    t0, f0 = run_reader(FORCE_TABLE)
-    assert np.array_equal(t, t0) and np.array_equal(f, f0)
+    assert t.size >= 2 and np.all(np.diff(t) > 0)
+    header = FORCE_TABLE.read_text().splitlines()[0]
+    first = FORCE_TABLE.read_text().splitlines()[1].split(",")
+    scale = 1e3 if "force_kN" in header else 1.0
+    assert t[0] == float(first[0]) and f[0] == float(first[1]) * scale
     t1, f1 = read_force_table(FORCE_TABLE.name, FORCE_TABLE.parent)  # relative to the plan
-    assert np.array_equal(t1, t0) and np.array_equal(f1, f0)
+    assert np.array_equal(t1, t) and np.array_equal(f1, f)
 
 
-@pytest.mark.parametrize("text", [
-    "time_s,force_kN\n",  # no rows
-    "time_s,thrust_kN\n0,1\n1,2\n",  # no force column
-    "time_s,force_N\n0,1\n0.1,abc\n",  # non-numeric
-    "time_s,force_kN\n0,1\n0,2\n",  # times not increasing
-    "time_s,force_kN\n0,1\n",  # one row
-    None,  # no file
+@pytest.mark.parametrize("text, message", [
+    ("time_s,force_kN\n", "has no rows"),
+    ("time_s,thrust_kN\n0,1\n1,2\n", "needs columns time_s and force_kN (or force_N); "
+                                       "found time_s, thrust_kN"),
+    ("time_s,force_N\n0,1\n0.1,abc\n", "non-numeric value"),
+    ("time_s,force_kN\n0,1\n0,2\n", "strictly increasing time_s"),
+    ("time_s,force_kN\n0,1\n", "need at least 2 rows"),
+    (None, "cannot read"),
 ])
-def test_bad_force_tables_give_the_run_readers_messages(tmp_path, text):
-    from drillsim.model import read_force_table as run_reader
-
+def test_bad_force_tables_name_the_field_and_the_problem(tmp_path, text, message):
     path = tmp_path / "table.csv"
     if text is not None:
         path.write_text(text)
-    with pytest.raises(ConfigError) as ours:
+    with pytest.raises(ConfigError) as caught:
         read_force_table(path)
-    with pytest.raises(ConfigError) as theirs:
-        run_reader(path)
-    mine, expected = ours.value.problems[0], theirs.value.problems[0]
-    assert (mine.path, mine.message) == (expected.path, expected.message)
+    problem = caught.value.problems[0]
+    assert problem.path == "string.agitator.force_table"
+    assert message in problem.message and str(path) in problem.message
 
 
 # --------------------------------------------------------------------------- paths

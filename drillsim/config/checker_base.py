@@ -11,6 +11,8 @@ import math
 from collections.abc import Collection
 from pathlib import Path
 
+from drillsim.paths import resolve_relative
+
 from drillsim.config.yamlpos import PositionMap, join_path, split_path
 from drillsim.errors import Problem
 from drillsim.units import UnitParseError, to_plan_unit
@@ -23,9 +25,8 @@ def fmt(x: float) -> str:
 
 def resolve_file(name: str, base_dir: Path | str | None) -> Path:
     """A file named in a plan: relative names resolve against the plan's folder
-    (`base_dir`; None: the current folder)."""
-    path = Path(name).expanduser()
-    return path if path.is_absolute() or base_dir is None else Path(base_dir) / path
+    (`base_dir`; None: the current folder), by the one rule of `drillsim.paths`."""
+    return resolve_relative(name, base_dir)
 
 
 class CheckerBase:
