@@ -6,12 +6,15 @@ configs/validation/aarsnes_shor_well_b.yaml, computes the same limit-cycle metri
 from each drillsim run with the definitions below, and prints a table.
 
     python scripts/validation/compare_well_b.py /tmp/wb.h5 [--peer-run narrow_band_0.01]
+        [--transient] [--cycles]
 
 Metric definitions (the same code computed the peer numbers, from the peer's time
 series sampled every 0.01 s):
 
 * window        the last `window_s` seconds of the run (default 60 s), after the
-                start-up transient.
+                start-up transient; with --transient the peer's start-up window
+                (10-70 s, metrics_transient in the JSON) on both sides, for runs that
+                settle to steady rotation (the narrowed-band case).
 * bit speed     drillsim: /bit/angular_velocity. Peer: angular velocity of the last
                 collar cell (its centre 1.25 m above the free bit end), in rpm.
 * surface torque  drillsim: /surface/torque, the string torque below the quill. Peer:
@@ -152,6 +155,10 @@ def main() -> None:
     ap.add_argument("--peer-run", default="narrow_band_0.01",
                     help="name of the peer run to compare with (see the JSON's runs)")
     ap.add_argument("--window", type=float, default=WINDOW_S, help="seconds at the end")
+    ap.add_argument("--transient", action="store_true",
+                    help="compare the peer's start-up window (metrics_transient, e.g. "
+                         "10-70 s) over the same times of the drillsim run, instead of "
+                         "the last `window` seconds of each: for runs that settle")
     ap.add_argument("--cycles", action="store_true", help="also print cycle by cycle")
     args = ap.parse_args()
 
@@ -159,8 +166,13 @@ def main() -> None:
     runs = {r["name"]: r for r in peer["runs"]}
     if args.peer_run not in runs:
         raise SystemExit(f"no peer run {args.peer_run!r}; have: {', '.join(runs)}")
-    ref = runs[args.peer_run]["metrics"]
-    ours = [(p.name, drillsim_metrics(p, args.window)) for p in args.runs]
+    if args.transient:
+        ref = runs[args.peer_run]["metrics_transient"]
+        t_from, t_to = ref["window_s"]
+        ours = [(p.name, drillsim_metrics(p, t_from=t_from, t_to=t_to)) for p in args.runs]
+    else:
+        ref = runs[args.peer_run]["metrics"]
+        ours = [(p.name, drillsim_metrics(p, args.window)) for p in args.runs]
 
     names = [f"peer:{args.peer_run}"] + [n for n, _ in ours]
     width = max(14, *(len(n) + 2 for n in names))
