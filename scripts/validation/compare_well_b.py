@@ -33,6 +33,9 @@ series sampled every 0.01 s):
 * stuck fraction   share of the window's samples with |bit speed| < stuck_rpm (1 rpm).
 * per-cycle     for each cycle (start to next start): its duration, the bit-speed peak
                 and the surface-torque max and min, for cycle-by-cycle comparison.
+* series        where the peer's time series covers the window (the narrowed-band
+                start-up, 0-120 s), the bit-speed and torque differences sample by
+                sample (drillsim interpolated to the peer's 0.05 s samples).
 """
 
 from __future__ import annotations
@@ -119,6 +122,38 @@ def limit_cycle_metrics(t: np.ndarray, bit_rpm: np.ndarray, surface_torque_nm: n
     return out
 
 
+SERIES = {
+    "shipped": DEFAULT_PEER_JSON.with_name("aarsnes_shor_well_b_peer_timeseries.csv"),
+    "narrow_band_0.01": DEFAULT_PEER_JSON.with_name(
+        "aarsnes_shor_well_b_peer_narrow_band_timeseries.csv"),
+}
+
+
+def series_difference(peer_csv: Path, path: Path, t_from: float, t_to: float) -> dict | None:
+    """Bit-speed and surface-torque differences, drillsim minus peer, at the peer's
+    samples within [t_from, t_to] (drillsim interpolated linearly); None if no overlap."""
+    import h5py
+
+    peer = np.genfromtxt(peer_csv, delimiter=",", names=True)
+    with h5py.File(path, "r") as f:
+        t = f["time"][:]
+        bit_rpm = f["bit/angular_velocity"][:] * RPM_PER_RAD_S
+        torque = f["surface/torque"][:] / 1e3
+    m = (peer["time_s"] >= max(t_from, t[0])) & (peer["time_s"] <= min(t_to, t[-1]))
+    if not m.any():
+        return None
+    tp = peer["time_s"][m]
+    d_bit = np.interp(tp, t, bit_rpm) - peer["bit_rpm"][m]
+    d_tq = np.interp(tp, t, torque) - peer["surface_torque_kNm"][m]
+    return {
+        "bit_rpm_rms": float(np.sqrt(np.mean(d_bit**2))),
+        "bit_rpm_max": float(np.abs(d_bit).max()),
+        "torque_kNm_mean": float(d_tq.mean()),
+        "torque_kNm_rms_about_mean": float(np.std(d_tq)),
+        "n": int(m.sum()),
+    }
+
+
 def drillsim_metrics(path: Path, window_s: float = WINDOW_S, t_from: float | None = None,
                      t_to: float | None = None) -> dict:
     import h5py
@@ -180,6 +215,17 @@ def main() -> None:
     for key, label, fmt in ROWS:
         cells = [_fmt(fmt, ref.get(key))] + [_fmt(fmt, m.get(key)) for _, m in ours]
         print(f"{label:32s}" + "".join(f"{c:>{width}s}" for c in cells))
+    series = SERIES.get(args.peer_run)
+    if series is not None and series.exists():
+        t_from, t_to = ref["window_s"]
+        for name, path in zip([n for n, _ in ours], args.runs):
+            diff = series_difference(series, path, t_from, t_to)
+            if diff is None:
+                continue
+            print(f"\n{name} minus peer over {t_from:g}-{t_to:g} s ({diff['n']} samples): "
+                  f"bit speed rms {diff['bit_rpm_rms']:.2f} rpm, max {diff['bit_rpm_max']:.2f} rpm; surface "
+                  f"torque mean {diff['torque_kNm_mean']:+.3f} kN m, rms about that "
+                  f"{diff['torque_kNm_rms_about_mean']:.3f} kN m")
     if args.cycles:
         for name, m in [(names[0], ref)] + ours:
             print(f"\n{name}: cycle start, period, bit peak rpm, torque max / min kN m")
