@@ -223,8 +223,8 @@ def main() -> None:
             if diff is None:
                 continue
             print(f"\n{name} minus peer over {t_from:g}-{t_to:g} s ({diff['n']} samples): "
-                  f"bit speed rms {diff['bit_rpm_rms']:.2f} rpm, max {diff['bit_rpm_max']:.2f} rpm; surface "
-                  f"torque mean {diff['torque_kNm_mean']:+.3f} kN m, rms about that "
+                  f"bit speed rms {diff['bit_rpm_rms']:.2f} rpm, max {diff['bit_rpm_max']:.2f} "
+                  f"rpm; surface torque mean {diff['torque_kNm_mean']:+.3f} kN m, rms about that "
                   f"{diff['torque_kNm_rms_about_mean']:.3f} kN m")
     if args.cycles:
         for name, m in [(names[0], ref)] + ours:
