@@ -14,6 +14,11 @@ description: >
   Not matched (drillsim's element law): their friction is at the static level mu below
   o_thres = 1.5 rad/s and at fRat mu above; drillsim's element slides at mu_k from the
   break-away on. Their "narrowed band" run (o_thres 0.01 rad/s) is the like-for-like case.
+  Result (compare_well_b.py --transient, 10-70 s): against that run the bit speed agrees
+  within 0.46 rpm rms (1.7 max), cycle periods 8.42-8.76 s within 0.01 s, torque swing
+  within 0.11 kN m, the torque 0.44 kN m higher (damping, below); both then settle to
+  steady rotation. Their shipped case (full stick-slip, 10.0 s, bit 0-122 rpm) needs
+  their threshold law: with the element law this plan settles too.
 
 # Their inclination is interp1(MD_prof = [0 500 1600 4000], inc_prof = [0 0 60 60]):
 # vertical to 500 m, a build linear in MD to 60 deg at 1600 m, then 60 deg. Their wall
