@@ -57,6 +57,7 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
+import drillsim.kernels  # noqa: F401  (first: it sets the numba cache folder)
 from drillsim.segments import SegmentBundle
 
 __all__ = [

@@ -51,6 +51,7 @@ from pathlib import Path
 import numba
 import numpy as np
 
+import drillsim.kernels  # noqa: F401  (first: it sets the numba cache folder)
 from drillsim.errors import FieldDataError
 from drillsim.fielddata import CANONICAL, FieldData
 from drillsim.params import build_bundle, hole_depth, section_friction

@@ -5,9 +5,12 @@ it). Each module is one physical sub-model; `step` assembles them into the fixed
 loop and `rhs` into the smooth right-hand side for LSODA.
 
 Compiled kernels are cached on disk (`cache=True`). Numba checks only the timestamp of
-a function's own file, so a kernel that inlines a changed kernel from another file
-would be served stale; the cache folder is therefore keyed by a hash of all kernel
-sources (unless NUMBA_CACHE_DIR is set by the user).
+a function's own file, so a kernel that inlines a changed function from another file
+(a kernel of another module, a layout constant, torque_drag's segment step in tuning)
+would be served stale; the cache folder is therefore keyed by a hash of every .py file
+of the drillsim package: any change anywhere gets a fresh folder and a recompile
+(unless NUMBA_CACHE_DIR is set by the user). Modules outside this package that jit
+functions import it first, so its folder applies to them too.
 """
 
 import hashlib
@@ -16,10 +19,10 @@ from pathlib import Path
 
 
 def _cache_dir() -> Path:
-    here = Path(__file__).parent
+    package = Path(__file__).resolve().parent.parent
     digest = hashlib.sha256()
-    for source in sorted(here.glob("*.py")):
-        digest.update(source.name.encode())
+    for source in sorted(package.rglob("*.py")):
+        digest.update(source.relative_to(package).as_posix().encode())
         digest.update(source.read_bytes())
     base = Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache"))
     return base / "drillsim" / "numba" / digest.hexdigest()[:16]
