@@ -7,7 +7,12 @@ per second, peak memory of the run; compile time cold (empty numba cache) and ca
 wall time of whole CLI commands from a fresh process (validate, torque-drag, a 1 s run);
 torque-drag on 10,000 segments.
 
-Usage:  python scripts/bench.py [--duration 20] [--json]
+Responsiveness (the wall-time limits the tests no longer assert, issue 19): rerun of a
+finished sweep (every case reused), the error for an unreachable Dask scheduler, the
+delay from SIGINT to the exit of a running `drillsim run`, and the peak memory of a run
+10x longer (the samples go to disk in chunks, so it should not grow).
+
+Usage:  python scripts/bench.py [--duration 20] [--json] [--section all|speed|responsiveness]
 Each timed simulation runs in its own process (single core: NUMBA_NUM_THREADS=1).
 """
 
@@ -99,6 +104,62 @@ def timed(cmd: list[str], env: dict) -> float:
     return wall
 
 
+RSS_RUN = r"""
+import resource, sys
+from pathlib import Path
+from drillsim import simulation
+from drillsim.config.loader import load_plan
+simulation.run(load_plan(sys.argv[1]), Path(sys.argv[2]), overwrite=True,
+               duration=float(sys.argv[3]))
+print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0)  # MiB on Linux
+"""
+
+SWEEP_CLI = ("from drillsim.cli import app; from drillsim.cli_sweep import register; "
+             "register(app); app()")
+
+
+def responsiveness(env: dict, tmp: Path) -> dict:
+    """Wall times and memory that users feel; the tests check the behaviour behind them
+    (counts of reused cases, exit codes, chunked writes), not these numbers."""
+    import signal
+    import socket
+
+    out: dict = {}
+    exe = str(Path(sys.executable).parent / "drillsim")
+    # a finished 2-case sweep, then the rerun that reuses both
+    study = tmp / "study.yaml"
+    study.write_text(f"base: {PLAN}\noutput: {tmp / 'sweep'}\n"
+                     "grid:\n  simulation.duration: [1]\n  operation.surface_rpm: [50, 70]\n")
+    sweep = [sys.executable, "-c", SWEEP_CLI, "sweep", str(study), "--json"]
+    timed(sweep, env)
+    out["sweep_rerun_all_reused_s"] = timed(sweep, env)
+    # an unreachable scheduler: the time to the exit-2 message
+    with socket.socket() as sock:
+        sock.bind(("127.0.0.1", 0))
+        port = sock.getsockname()[1]
+    t0 = time.perf_counter()
+    subprocess.run(sweep + ["--scheduler", f"tcp://127.0.0.1:{port}"], capture_output=True,
+                   env=env, check=False)
+    out["unreachable_scheduler_s"] = time.perf_counter() - t0
+    # SIGINT latency of a running simulation: from the signal to the exit
+    h5 = tmp / "long.h5"
+    proc = subprocess.Popen([exe, "run", str(PLAN), "-o", str(h5), "--duration", "3600", "-q",
+                             "--set", "simulation.output.interval=0.05"], env=env,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    while not h5.exists() and proc.poll() is None:
+        time.sleep(0.01)
+    time.sleep(1.0)
+    t0 = time.perf_counter()
+    proc.send_signal(signal.SIGINT)
+    proc.wait(timeout=120)
+    out["sigint_to_exit_s"] = time.perf_counter() - t0
+    # peak memory of a 10 s and a 100 s run
+    for duration in (10, 100):
+        out[f"peak_memory_{duration}s_run_mb"] = float(
+            run_py(RSS_RUN, str(PLAN), str(tmp / f"rss{duration}.h5"), str(duration), env=env))
+    return out
+
+
 def machine() -> str:
     cpu = platform.processor() or platform.machine()
     try:
@@ -115,9 +176,17 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--duration", type=float, default=20.0, help="simulated seconds per run")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
+    parser.add_argument("--section", choices=("all", "speed", "responsiveness"), default="all",
+                        help="which figures to measure")
     args = parser.parse_args()
     env = dict(os.environ, NUMBA_NUM_THREADS="1")
     results: dict = {"machine": machine(), "duration": args.duration}
+    if args.section in ("all", "responsiveness"):
+        with tempfile.TemporaryDirectory() as tmp:
+            results["responsiveness"] = responsiveness(env, Path(tmp))
+    if args.section == "responsiveness":
+        _print_responsiveness(results, args.json)
+        return
     with tempfile.TemporaryDirectory() as tmp:
         out = str(Path(tmp) / "bench.h5")
         cold_env = dict(env, NUMBA_CACHE_DIR=str(Path(tmp) / "numba-cold"))
@@ -157,6 +226,22 @@ def main() -> None:
           f"torque-drag {results['cli_torque_drag_s']:.2f} s, run of 1 s "
           f"{results['cli_run_1s_s']:.2f} s")
     print(f"torque-drag on 10,000 segments: {results['torque_drag_10k_segments_s'] * 1e3:.1f} ms")
+    if "responsiveness" in results:
+        _print_responsiveness(results, False, header=False)
+
+
+def _print_responsiveness(results: dict, as_json: bool, header: bool = True) -> None:
+    if as_json:
+        print(json.dumps(results, indent=2))
+        return
+    r = results["responsiveness"]
+    if header:
+        print(f"machine: {results['machine']}")
+    print(f"sweep rerun, every case reused: {r['sweep_rerun_all_reused_s']:.2f} s; "
+          f"unreachable scheduler reported in {r['unreachable_scheduler_s']:.2f} s; "
+          f"SIGINT to exit {r['sigint_to_exit_s']:.2f} s")
+    print(f"peak memory of a run: 10 s {r['peak_memory_10s_run_mb']:.0f} MB, "
+          f"100 s {r['peak_memory_100s_run_mb']:.0f} MB")
 
 
 if __name__ == "__main__":
