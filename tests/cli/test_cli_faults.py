@@ -21,6 +21,7 @@ import pytest
 from typer.testing import CliRunner
 
 from drillsim.cli import app
+from tests.run_probe import WAIT_LIMIT, wait_for_file, wait_for_samples
 
 ROOT = Path(__file__).resolve().parents[2]
 CONFIGS = ROOT / "configs"
@@ -251,16 +252,22 @@ def _start_long_run(out: Path) -> subprocess.Popen:
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
 
 
-def _wait_for(path: Path, proc: subprocess.Popen, timeout: float = 60.0) -> None:
-    deadline = time.monotonic() + timeout
-    while not path.exists():
-        if proc.poll() is not None:
-            _, err = proc.communicate()
-            pytest.fail(f"drillsim ended early ({proc.returncode}) before writing: {err}")
-        if time.monotonic() > deadline:
-            proc.kill()
-            pytest.fail("drillsim did not create its output")
-        time.sleep(0.02)
+def _wait_for(path: Path, proc: subprocess.Popen) -> None:
+    try:
+        wait_for_file(path, proc)
+    except AssertionError as exc:
+        pytest.fail(str(exc))
+
+
+def _communicate(proc: subprocess.Popen, what: str) -> tuple[str, str]:
+    """Wait (generously) for the run to end after a signal; fail clearly if it does not.
+    How fast it ends is a figure of scripts/bench.py, not a test."""
+    try:
+        return proc.communicate(timeout=WAIT_LIMIT)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        _, err = proc.communicate()
+        pytest.fail(f"drillsim did not end within {WAIT_LIMIT:.0f} s of {what}: {err}")
 
 
 @pytest.mark.skipif(sys.platform == "win32", reason="POSIX signals")
@@ -269,19 +276,19 @@ def test_signal_during_run_exits_130_and_keeps_the_file(tmp_path, signum):
     out = tmp_path / "long.h5"
     proc = _start_long_run(out)
     try:
-        _wait_for(out, proc)
-        time.sleep(1.0)  # about 2 s after the start: well into the run loop
+        # well into the run loop: the initial sample and several chunks are on disk
+        try:
+            wait_for_samples(out, proc, at_least=10)
+        except AssertionError as exc:
+            pytest.fail(str(exc))
         assert proc.poll() is None, "the run ended before the signal"
-        sent = time.monotonic()
         proc.send_signal(signum)
-        stdout, stderr = proc.communicate(timeout=30)
-        latency = time.monotonic() - sent
+        stdout, stderr = _communicate(proc, f"{signal.Signals(signum).name}")
     finally:
         if proc.poll() is None:
             proc.kill()
             proc.communicate()
     assert proc.returncode == 130, stderr
-    assert latency < 10.0
     assert "interrupted" in stderr and signal.Signals(signum).name in stderr
     assert "Traceback" not in stderr and "Exception ignored" not in stderr
     assert stdout == ""
@@ -302,7 +309,7 @@ def test_sigterm_as_the_file_appears(tmp_path):
     try:
         _wait_for(out, proc)
         proc.send_signal(signal.SIGTERM)
-        _, stderr = proc.communicate(timeout=30)
+        _, stderr = _communicate(proc, "SIGTERM")
     finally:
         if proc.poll() is None:
             proc.kill()

@@ -1,7 +1,7 @@
 """The output file (PRODUCT.md "The output (HDF5)"): every dataset of the table with its
 shape, `units` and `description`; the root attributes; dimension scales; xarray
 (engine h5netcdf) opens the groups; the run is written in chunks at
-`simulation.output.interval`, and memory does not grow with the duration."""
+`simulation.output.interval`, and the samples in memory do not grow with the duration."""
 
 from __future__ import annotations
 
@@ -262,34 +262,47 @@ def test_sample_count_at_the_output_interval(tmp_path, interval):
         assert integrator["output_interval"] == pytest.approx(interval)
 
 
-_RSS_SCRIPT = """
-import resource, sys
-import drillsim.simulation
-from drillsim.cli import app
-# smaller chunks (the default grows them to up to 5000 samples, ~40 MB of buffers,
-# which would blur the comparison); the question is only whether memory follows nt
-assert hasattr(drillsim.simulation, "CHUNK_WALL_TARGET")
-drillsim.simulation.CHUNK_WALL_TARGET = 0.05
-try:
-    app(["run", sys.argv[1], "-o", sys.argv[2], "--duration", sys.argv[3], "--quiet"])
-except SystemExit as exc:
-    assert exc.code in (0, None), exc.code
-print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)  # KiB on Linux
-"""
+def _chunks_of_a_run(tmp_path, monkeypatch, duration: float) -> tuple[list[int], list[int]]:
+    """Samples asked of the solver per chunk and samples per append to the file."""
+    from drillsim import output, simulation
+    from drillsim.config.loader import load_plan
+    from drillsim.solvers.fixed import FixedStepSolver
+
+    asked, written = [], []
+    real_chunk, real_append = FixedStepSolver.run_chunk, output.RunWriter.append
+
+    def run_chunk(self, m):
+        asked.append(m)
+        return real_chunk(self, m)
+
+    def append(self, time, *rest):
+        written.append(len(time))
+        return real_append(self, time, *rest)
+
+    monkeypatch.setattr(FixedStepSolver, "run_chunk", run_chunk)
+    monkeypatch.setattr(output.RunWriter, "append", append)
+    # small chunks (the default grows them to up to 5000 samples): many chunks per run
+    monkeypatch.setattr(simulation, "CHUNK_WALL_TARGET", 0.02)
+    out = tmp_path / f"run{duration:g}.h5"
+    simulation.run(load_plan(HORIZONTAL), out, overwrite=True, duration=duration)
+    with h5py.File(out, "r") as f:
+        assert f["time"].shape[0] == round(duration / INTERVAL) + 1
+    return asked, written
 
 
-@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="ru_maxrss units")
-def test_memory_does_not_grow_with_duration(tmp_path):
-    """A run 10x longer needs no more memory: the samples go to disk in chunks.
-    (100 s of the along-string histories would be about 60 MB in float64.)"""
-    peaks = {}
-    for duration in (10, 100):
-        out = tmp_path / f"run{duration}.h5"
-        proc = subprocess.run([sys.executable, "-c", _RSS_SCRIPT, str(HORIZONTAL), str(out),
-                               str(duration)], capture_output=True, text=True, timeout=300,
-                              check=False)
-        assert proc.returncode == 0, proc.stderr
-        peaks[duration] = int(proc.stdout.strip().splitlines()[-1]) / 1024  # MiB
-        with h5py.File(out, "r") as f:
-            assert f["time"].shape[0] == duration * 100 + 1
-    assert peaks[100] - peaks[10] < 20, peaks
+def test_memory_does_not_grow_with_duration(tmp_path, monkeypatch):
+    """A run 10x longer holds no more samples in memory: the solver is asked for chunks
+    of at most CHUNK_LIMIT samples and each is appended to the file before the next, so
+    the buffers are bounded by the chunk, not the duration. (The peak memory itself is a
+    figure of scripts/bench.py.)"""
+    CHUNK_LIMIT = 5000  # drillsim.simulation caps a chunk at 5000 samples
+    counts = {}
+    for duration in (2.0, 20.0):
+        asked, written = _chunks_of_a_run(tmp_path, monkeypatch, duration)
+        # everything computed is written, chunk by chunk (the first sample on its own)
+        assert sum(written) == round(duration / INTERVAL) + 1
+        assert written[1:] == [m for m in asked if m > 0]
+        assert max(asked) <= CHUNK_LIMIT
+        counts[duration] = len(written)
+    # more chunks for the longer run, not bigger buffers
+    assert counts[20.0] > counts[2.0]

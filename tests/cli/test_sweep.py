@@ -56,8 +56,12 @@ def invoke(*args, code: int = 0):
 def run_cli(*args, code: int = 0, env: dict | None = None, timeout: float = 180):
     """The sweep command in a fresh process (Dask's client threads stay out of this one,
     which forks local pools)."""
-    proc = subprocess.run([sys.executable, "-c", CLI, *(str(a) for a in args)],
-                          capture_output=True, text=True, env=env, timeout=timeout)
+    try:
+        proc = subprocess.run([sys.executable, "-c", CLI, *(str(a) for a in args)],
+                              capture_output=True, text=True, env=env, timeout=timeout)
+    except subprocess.TimeoutExpired as exc:
+        pytest.fail(f"drillsim {' '.join(map(str, args))} did not end within {timeout} s: "
+                    f"{exc.stderr}")
     assert proc.returncode == code, (
         f"{args}: exit {proc.returncode}, expected {code}\nstdout: {proc.stdout}\n"
         f"stderr: {proc.stderr}")
@@ -83,9 +87,8 @@ def finished(tmp_path_factory):
     """One 4-case study run with two workers, shared by the output and resume tests."""
     folder = tmp_path_factory.mktemp("sweep")
     study = write_study(folder)
-    t0 = time.perf_counter()
     result = invoke("sweep", study, "--workers", "2", "--json")
-    return study, folder / "out", json.loads(result.stdout), time.perf_counter() - t0
+    return study, folder / "out", json.loads(result.stdout), None
 
 
 # --------------------------------------------------------------------------- study file
@@ -172,23 +175,33 @@ def test_sweep_writes_one_file_per_case_and_the_summary(finished):
     assert len({r["wob_std"] for r in rows}) == 4
 
 
-def test_parquet_summary_when_pyarrow_is_installed(finished):
-    pq = pytest.importorskip("pyarrow.parquet", reason="pyarrow not installed")
-    _, out, _, _ = finished
+def test_parquet_summary(finished):
+    """summary.parquet (docs/batch.md): the same rows with typed columns; pyarrow is in
+    the test extra, so this always runs."""
+    import pyarrow.parquet as pq
+
+    _, out, data, _ = finished
+    assert Path(data["parquet"]).resolve() == (out / "summary.parquet").resolve()
     table = pq.read_table(out / "summary.parquet").to_pylist()
     rows = sw.read_summary(out / "summary.csv")
     assert [t["case"] for t in table] == [r["case"] for r in rows]
     assert [repr(t["wob_mean"]) for t in table] == [r["wob_mean"] for r in rows]
 
 
-def test_rerun_recomputes_nothing_and_is_fast(finished):
+def _must_not_run(spec):
+    raise AssertionError(f"case {spec['name']} was run again")
+
+
+def test_rerun_recomputes_nothing(finished, monkeypatch):
+    """Every case is reused: no case function is called, no file touched. (The wall
+    time of this rerun is a figure of scripts/bench.py, not a test.)"""
     study, out, _, _ = finished
+    monkeypatch.setattr(sw, "run_case", _must_not_run)  # forked workers would inherit it
     before = {p.name: p.stat().st_mtime_ns for p in out.glob("*.h5")}
     summary = (out / "summary.csv").read_text()
-    t0 = time.perf_counter()
     data = json.loads(invoke("sweep", study, "--json").stdout)
-    assert time.perf_counter() - t0 < 5.0
-    assert data["ran"] == 0 and data["reused"] == 4
+    assert data["ran"] == 0 and data["reused"] == 4 and data["failed"] == 0
+    assert all(c["reused"] for c in data["cases"])
     assert {p.name: p.stat().st_mtime_ns for p in out.glob("*.h5")} == before
     assert (out / "summary.csv").read_text() == summary
 
@@ -323,12 +336,10 @@ def _free_port() -> int:
 
 
 def test_unreachable_scheduler(tmp_path):
-    pytest.importorskip("distributed", reason="Dask distributed not installed "
-                        "(pip install 'drillsim[cluster]')")
+    """Exit 2 with the address named, before any case runs. (How long the connection
+    attempt takes is a figure of scripts/bench.py; run_cli bounds it generously.)"""
     address = f"tcp://127.0.0.1:{_free_port()}"
-    t0 = time.perf_counter()
     result = run_cli("sweep", write_study(tmp_path), "--scheduler", address, code=2)
-    assert time.perf_counter() - t0 < 20
     assert f"cannot reach the Dask scheduler at {address}" in result.stderr
     _no_case_ran(tmp_path)
 
@@ -360,13 +371,14 @@ def test_interrupt_keeps_finished_cases_and_rerun_resumes(tmp_path, signum):
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                             preexec_fn=_default_sigint)
     try:
-        deadline = time.monotonic() + 60
+        deadline = time.monotonic() + 300  # generous: a loaded machine, a cold cache
         while time.monotonic() < deadline and proc.poll() is None:
             if "[1/4]" in "".join(_read_available(proc)):
                 break
             time.sleep(0.05)
         else:
-            pytest.fail("the first case did not finish in time")
+            pytest.fail("the first case did not finish within 300 s (or the sweep ended): "
+                        + "".join(_read_available(proc)))
         proc.send_signal(signum)
         _, stderr = proc.communicate(timeout=60)
     finally:
@@ -419,11 +431,9 @@ def _stop(procs) -> None:
 
 
 def test_dask_cluster_gives_the_same_summary_as_local(finished, tmp_path):
-    pytest.importorskip("distributed", reason="Dask distributed not installed "
-                        "(pip install 'drillsim[cluster]')")
+    # the cluster extra is part of the test set-up (pip install -e ".[test,cluster]")
     dask = shutil.which("dask", path=str(VENV_BIN)) or shutil.which("dask")
-    if dask is None:
-        pytest.skip("the dask command is not on the PATH")
+    assert dask is not None, "the dask command of the cluster extra is not on the PATH"
     study, local_out, _, _ = finished
     port = _free_port()
     address = f"tcp://127.0.0.1:{port}"

@@ -3,11 +3,12 @@ with complete = false and every time history cut at the same sample; SIGINT ends
 with exit code 130 the same way; a full disk, a vanished output folder or a deleted
 output file end it with exit code 3 and a clear message, never a traceback.
 
-The runs are real `drillsim run` processes of the horizontal example. At 150-300x real
-time a 600 s run may end within the 4 s of the latest kill on a fast machine, so they
-ask for 3600 s (the test checks that each kill met a running process); each file is
-deleted once checked (they grow by tens of MB a second). The numba cache is warmed
-first, so that each run reaches its loop in a second or two; two runs go at a time.
+The runs are real `drillsim run` processes of the horizontal example. They ask for
+3600 s, never reached while a test waits (the test checks that each kill met a running
+process); each file is deleted once checked (they grow by tens of MB a second). The
+numba cache is warmed first; two runs go at a time. Every kill is anchored on an event
+(the file appeared, or it holds chunks of the run loop), then comes at a random moment
+after it, so what the test asserts never depends on the machine's speed.
 """
 
 from __future__ import annotations
@@ -24,6 +25,8 @@ from pathlib import Path
 import h5py
 import numpy as np
 import pytest
+
+from tests.run_probe import WAIT_LIMIT, wait_for_file, wait_for_samples
 
 ROOT = Path(__file__).resolve().parents[2]
 HORIZONTAL = ROOT / "configs" / "horizontal_well.yaml"
@@ -44,22 +47,13 @@ def _start(exe: Path, out: Path, *extra: str) -> subprocess.Popen:
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
 
 
-def _wait_for_file(path: Path, proc: subprocess.Popen, timeout: float = 90.0) -> None:
-    deadline = time.monotonic() + timeout
-    while not path.exists():
-        if proc.poll() is not None:
-            _, err = proc.communicate()
-            raise AssertionError(f"drillsim ended ({proc.returncode}) before writing: {err}")
-        if time.monotonic() > deadline:
-            proc.kill()
-            proc.communicate()
-            raise AssertionError(f"drillsim did not create {path} in {timeout} s")
-        time.sleep(0.005)
+def _wait_for_file(path: Path, proc: subprocess.Popen) -> None:
+    wait_for_file(path, proc)
 
 
 def _stop(proc: subprocess.Popen) -> tuple[str, str]:
     try:
-        return proc.communicate(timeout=60)
+        return proc.communicate(timeout=WAIT_LIMIT)
     finally:
         if proc.poll() is None:
             proc.kill()
@@ -97,16 +91,18 @@ def warm(drillsim_exe, tmp_path_factory) -> Path:
 
 
 # --------------------------------------------------------------------------- SIGKILL
-def _kill_at(exe: Path, out: Path, delay: float) -> dict:
-    """Start a run, SIGKILL it `delay` s after the start (or as soon as the output file
-    exists, if that is later), then check the file and delete it (they are large)."""
-    t0 = time.monotonic()
+def _kill_at(exe: Path, out: Path, delay: float, in_loop: bool) -> dict:
+    """Start a run, wait for its file (and, if `in_loop`, for a second sample: a chunk of
+    the run loop is on disk), SIGKILL it `delay` s later, then check the file and delete
+    it (they are large)."""
     proc = _start(exe, out)
+    seen = 0
     try:
-        _wait_for_file(out, proc)
-        rest = t0 + delay - time.monotonic()
-        if rest > 0:
-            time.sleep(rest)
+        if in_loop:
+            seen = wait_for_samples(out, proc, at_least=2)
+        else:
+            _wait_for_file(out, proc)
+        time.sleep(delay)  # a random moment after the event
         alive = proc.poll() is None
         proc.send_signal(signal.SIGKILL)
         _stop(proc)
@@ -114,7 +110,7 @@ def _kill_at(exe: Path, out: Path, delay: float) -> dict:
         if proc.poll() is None:
             proc.kill()
             proc.communicate()
-    run = {"file": out.name, "delay": round(delay, 3), "at": round(time.monotonic() - t0, 3),
+    run = {"file": out.name, "delay": round(delay, 3), "in_loop": in_loop, "seen": seen,
            "killed": alive and proc.returncode == -signal.SIGKILL}
     try:
         run["samples"] = check_readable(out)
@@ -126,28 +122,29 @@ def _kill_at(exe: Path, out: Path, delay: float) -> dict:
 
 def test_sigkill_at_random_moments_leaves_readable_files(warm, tmp_path):
     rng = random.Random(SEED)
-    delays = [rng.uniform(1.0, 4.0) for _ in range(N_KILLS)]
+    # half the kills after the file appears, half after the run loop has written
+    plans = [(rng.uniform(0.0, 2.0), k % 2 == 1) for k in range(N_KILLS)]
     with ThreadPoolExecutor(PARALLEL) as pool:
-        runs = list(pool.map(lambda a: _kill_at(warm, tmp_path / f"kill{a[0]:02d}.h5", a[1]),
-                             enumerate(delays)))
+        runs = list(pool.map(
+            lambda a: _kill_at(warm, tmp_path / f"kill{a[0]:02d}.h5", *a[1]),
+            enumerate(plans)))
     assert all(r["killed"] for r in runs), [r for r in runs if not r["killed"]]
     broken = [r for r in runs if "broken" in r]
     assert not broken, f"{len(broken)} of {N_KILLS} files unreadable: {broken}"
     assert len([r for r in runs if "samples" in r]) == N_KILLS
     # every kill came after the file appeared, so after its layout was renamed into place
     assert not list(tmp_path.glob(".*.part"))
-    # not every kill came as the file appeared: some files hold chunks of the run loop
-    assert max(r["samples"] for r in runs) > 1, runs
+    # a kill loses nothing already written: each file holds at least what was seen in it
+    assert all(r["samples"] >= r["seen"] for r in runs), runs
+    in_loop = [r for r in runs if r["in_loop"]]
+    assert len(in_loop) == N_KILLS // 2 and all(r["samples"] > 1 for r in in_loop), runs
 
 
 # --------------------------------------------------------------------------- SIGINT
 def _interrupt_at(exe: Path, out: Path, delay: float) -> tuple[Path, int, str, str]:
-    t0 = time.monotonic()
     proc = _start(exe, out)
     _wait_for_file(out, proc)
-    rest = t0 + delay - time.monotonic()
-    if rest > 0:
-        time.sleep(rest)
+    time.sleep(delay)  # a random moment after the file appeared
     proc.send_signal(signal.SIGINT)
     stdout, stderr = _stop(proc)
     return out, proc.returncode, stdout, stderr
@@ -155,7 +152,7 @@ def _interrupt_at(exe: Path, out: Path, delay: float) -> tuple[Path, int, str, s
 
 def test_sigint_at_random_moments_exits_130_and_keeps_the_file(warm, tmp_path):
     rng = random.Random(SEED + 1)
-    delays = [rng.uniform(1.0, 4.0) for _ in range(N_INTERRUPTS)]
+    delays = [rng.uniform(0.0, 2.0) for _ in range(N_INTERRUPTS)]
     with ThreadPoolExecutor(PARALLEL) as pool:
         runs = list(pool.map(lambda a: _interrupt_at(warm, tmp_path / f"int{a[0]}.h5", a[1]),
                              enumerate(delays)))
@@ -205,8 +202,7 @@ def test_full_disk_exits_3_with_a_clear_message(warm, tiny_disk):
 
 def _run_and_then(exe: Path, out: Path, action) -> subprocess.CompletedProcess:
     proc = _start(exe, out)
-    _wait_for_file(out, proc)
-    time.sleep(1.0)  # into the run loop
+    wait_for_samples(out, proc, at_least=10)  # into the run loop
     assert proc.poll() is None, "the run ended before the fault"
     action()
     stdout, stderr = _stop(proc)
