@@ -30,21 +30,39 @@ def _sine_table(path: Path, frequency: float, amplitude: float, points: int = 20
     return path
 
 
+# no wall friction: see the test below
+FRICTIONLESS = [f"wellbore.{i}.friction.{k}=0" for i in (0, 1) for k in ("static", "kinetic")]
+
+
 def test_replayed_sine_table_matches_the_builtin_sine(tmp_path):
-    # one period of 40 kN at 5 Hz sampled at 200 intervals: linear interpolation between
-    # samples differs from the sine by at most 40 kN (pi/200)^2/8 = 12 N, so the run
-    # summaries must agree to well under the 1 % the issue asks for
-    builtin = _run(tmp_path, "sine", SLIDING + ["string.agitator.frequency=5",
-                                                "string.agitator.force_amplitude=40 kN"])
+    """One period of 40 kN at 5 Hz sampled at 200 intervals: linear interpolation between
+    samples differs from the sine by at most 40 kN (pi/200)^2/8 = 12 N (3e-4 of the
+    amplitude). That is what the replay must get right, and it is checked on the force.
+
+    The run summaries are compared on a string without wall friction. With friction the
+    wall contacts switch between stick and slip, and a 12 N difference in the forcing
+    changes which contacts stick when (2.6 % of the stuck flags differ after 20 s), so a
+    10 s mean of WOB drifts by 0.1-0.7 % whatever the replay does: a chaotic quantity,
+    not a test of the replay. Without wall stick-slip the response is smooth in the
+    forcing: measured agreement 1e-7 .. 8e-5 (wob_std); 1e-3 is three times the relative
+    forcing difference."""
+    builtin = _run(tmp_path, "sine", SLIDING + FRICTIONLESS + [
+        "string.agitator.frequency=5", "string.agitator.force_amplitude=40 kN"])
     table = _sine_table(tmp_path / "sine.csv", 5.0, 40e3)
-    replay = _run(tmp_path, "table", SLIDING + [f"string.agitator.force_table={table}"])
+    replay = _run(tmp_path, "table", SLIDING + FRICTIONLESS + [
+        f"string.agitator.force_table={table}"])
     a, b = summarize(builtin), summarize(replay)
-    for key in ("wob_mean", "surface_wob_mean", "rop_mean", "hookload_mean", "bit_rpm_mean"):
-        assert b[key] == pytest.approx(a[key], rel=0.01, abs=1e-9), key
+    for key in ("wob_mean", "wob_std", "surface_wob_mean", "rop_mean", "hookload_mean",
+                "bit_rpm_mean", "tob_mean"):
+        assert b[key] == pytest.approx(a[key], rel=1e-3, abs=1e-9), key
     with h5py.File(builtin) as fa, h5py.File(replay) as fb:
         fa_force = fa["agitator/force"][:]
         fb_force = fb["agitator/force"][:]
+        work_a = fa["energy/agitator_work"][-1]
+        work_b = fb["energy/agitator_work"][-1]
     assert np.max(np.abs(fa_force - fb_force)) < 40.0  # N, interpolation + rounding
+    assert np.max(np.abs(fa_force)) == pytest.approx(40e3, rel=1e-3)  # the tool is on
+    assert work_b == pytest.approx(work_a, rel=1e-3)
 
 
 def test_table_is_repeated_periodically(tmp_path):
