@@ -44,7 +44,9 @@ def _build_trajectories():
 
 
 # --------------------------------------------------------------------------- closed forms
+@pytest.mark.reference
 def test_radius_constant():
+    """Reference only: the build radius the closed-form checks of this file use."""
     assert RADIUS == pytest.approx(171.887, abs=1e-3)
 
 

@@ -14,6 +14,7 @@ from pathlib import Path
 import h5py
 import numpy as np
 import pytest
+import xarray as xr  # the test extra: xarray with DataTree, and h5netcdf
 from typer.testing import CliRunner
 
 import drillsim
@@ -175,8 +176,6 @@ def test_dimension_scales(horizontal):
 
 # --------------------------------------------------------------------------- xarray
 def test_xarray_opens_the_groups(horizontal):
-    xr = pytest.importorskip("xarray")
-    pytest.importorskip("h5netcdf")
     with h5py.File(horizontal, "r") as f:
         t = f["time"][:]
         md = f["string/md"][:]
@@ -214,9 +213,6 @@ def test_xarray_opens_the_groups(horizontal):
 def test_xarray_datatree_labels_the_groups_with_time(horizontal):
     """In netCDF terms /time is a dimension of the root group shared by the groups;
     a DataTree hands the coordinate down to each of them."""
-    xr = pytest.importorskip("xarray")
-    if not hasattr(xr, "open_datatree"):
-        pytest.skip("xarray without DataTree")
     with h5py.File(horizontal, "r") as f:
         t = f["time"][:]
     tree = xr.open_datatree(horizontal, engine="h5netcdf")
@@ -231,7 +227,6 @@ def test_xarray_datatree_labels_the_groups_with_time(horizontal):
 
 
 def test_xarray_opens_an_incomplete_run(tmp_path):
-    xr = pytest.importorskip("xarray")
     out = tmp_path / "blowup.h5"
     result = CliRunner().invoke(app, [
         "run", str(HORIZONTAL), "-o", str(out), "--duration", "2", "--quiet",

@@ -163,11 +163,9 @@ def test_survey_file_readable_and_checked(plans, tmp_path, fake_reader):
 
 
 def test_survey_file_with_the_real_reader(plans, tmp_path):
-    trajectory = pytest.importorskip("drillsim.trajectory")
-    if not hasattr(trajectory, "read_survey_csv"):
-        pytest.skip("read_survey_csv not written yet")
     (tmp_path / "s.csv").write_text("md_m,inc_deg,azi_deg\n0,0,0\n1100,0,0\n1370,90,0\n2870,90,0\n")
-    load_plan_text(_file_plan(plans, "s.csv"), base_dir=tmp_path)
+    loaded = load_plan_text(_file_plan(plans, "s.csv"), base_dir=tmp_path)
+    assert loaded.survey_path() == (tmp_path / "s.csv").resolve()
     (tmp_path / "bad.csv").write_text("nothing useful here\n")
     problem = plans.problem(
         _file_plan(plans, "bad.csv"), "trajectory.survey_file", base_dir=tmp_path
@@ -266,7 +264,18 @@ def test_cased_needs_inner_diameter(plans):
 
 
 def test_cased_may_use_diameter(plans):
-    load_plan_text(plans.edit(plans.sample, "inner_diameter: 0.2245", "diameter: 0.2245"))
+    """A cased section given `diameter` instead of `inner_diameter`: accepted, and that
+    diameter is the hole of the segments above the shoe (not the open hole's)."""
+    from drillsim.params import bundle_from_loaded
+
+    loaded = load_plan_text(plans.edit(plans.sample, "inner_diameter: 0.2245",
+                                       "diameter: 0.2245"))
+    assert loaded.plan.wellbore[0].inner_diameter is None
+    bundle, _ = bundle_from_loaded(loaded)
+    cased = bundle.cased > 0.5
+    assert cased.any() and (~cased).any()
+    np.testing.assert_array_equal(bundle.hole_diameter[cased], 0.2245)
+    np.testing.assert_array_equal(bundle.hole_diameter[~cased], 0.2223)
 
 
 def test_open_needs_diameter(plans):

@@ -126,10 +126,8 @@ output: out
 
 
 def _sweep():
-    try:
-        from drillsim.sweep import load_study, read_summary, run_study
-    except ImportError as exc:
-        pytest.skip(f"drillsim.sweep.run_study is not importable yet: {exc}")
+    from drillsim.sweep import load_study, read_summary, run_study
+
     return load_study, run_study, read_summary
 
 

@@ -111,7 +111,9 @@ def bounce_onset(kc, lo, hi, tol=1e-3):
     return 0.5 * (lo + hi)
 
 
+@pytest.mark.reference
 def test_v11_closed_form_value():
+    """Reference only: the V11 rigid threshold of this file gives the MODEL.md value."""
     # MODEL.md 11: 43 rad/s (411 rpm); the brief: 43.03 rad/s
     omega_star = v11_threshold_rigid(W0_V11, M_V11, S0_V11, NB_V11)
     assert omega_star == pytest.approx(43.03, abs=0.005)
@@ -309,9 +311,15 @@ def test_detournay_no_cutting_below_wf_star(wob, omega):
     # phase I: the wear flats carry all the weight, nothing is cut
     assert d == 0.0 and rop == 0.0
     assert wf == wob
-    # TOB = 1/2 mu gamma a WOB tanh(W/w_s): rounding only
-    assert tob == pytest.approx(0.5 * MU * GAMMA * A_B * wob * math.tanh(omega / OMEGA_S),
-                                rel=1e-13)
+    # pure friction: TOB proportional to WOB (rounding only) ...
+    assert law(0.5 * wob, omega)[0] == pytest.approx(0.5 * tob, rel=1e-12)
+    # ... rising with the speed to the frictional-contact torque of Detournay & Defourny
+    # (1992), T = mu gamma a W / 2, once the sign regularisation has saturated
+    fast = law(wob, 150 * RPM)[0]  # tanh(314) = 1 to double precision
+    assert fast == pytest.approx(0.5 * MU * GAMMA * A_B * wob, rel=1e-13)
+    assert 0.0 < tob <= fast
+    if omega < 5 * OMEGA_S:  # still on the regularisation ramp: strictly below
+        assert tob < law(wob, 2 * omega)[0] < fast
 
 
 def test_detournay_depth_of_cut_linear_above_wf_star():

@@ -34,7 +34,7 @@ from drillsim import layout as L
 from drillsim.config.loader import load_plan
 from drillsim.errors import ConfigError
 from drillsim.modes import axial_frequencies, chain_frequencies, torsional_frequencies
-from drillsim.params import RPM
+from drillsim.params import RPM, bundle_from_loaded
 from drillsim.simulation import make_solver, run
 from drillsim.solvers.fixed import FixedStepSolver
 from drillsim.torque_drag import torque_drag
@@ -401,8 +401,12 @@ def test_v14_energy_audit(case, tmp_path):
     assert stored == pytest.approx(result.energy, rel=1e-12)
     # MODEL.md V14: residual below 0.5 % of the input work. Symplectic Euler conserves a
     # modified energy, so the residual is an O(dt) oscillation, not a drift: measured
-    # 6e-6 .. 3e-5 (it halves with dt). A sign error in the friction switching or a
-    # missing work term costs the size of that term, typically 10-100 % of the input.
+    # 6e-6 .. 3e-5 (it halves with dt). A work term that is missing or counted with the
+    # wrong sign costs the size of that term, typically 10-100 % of the input. What the
+    # audit cannot see is a wrong force that is booked consistently: the friction
+    # dissipation is summed from the force the element applied, so a wrong coefficient
+    # (mu_s used while slipping) balances as well as the right one. That is checked by
+    # test_friction_dissipation_is_mu_k_n_v below.
     assert stored["relative_residual"] < 0.005
     assert stored["input_work"] > 0.0
     # the same balance at every stored sample, from the stored channels
@@ -415,6 +419,38 @@ def test_v14_energy_audit(case, tmp_path):
     # dissipation is dissipation
     assert e["damping_dissipation"][-1] > 0.0
     assert e["friction_dissipation"][-1] > 0.0
+
+
+def test_friction_dissipation_is_mu_k_n_v(tmp_path):
+    """Pulling out of hole without rotation (0.2 m/s), every wall contact slides: it must
+    dissipate mu_k N |v| (MODEL.md 1.2, SLIP), with mu_k the plan's kinetic coefficient
+    (0.20 cased, 0.25 open hole) and N, v the stored channels. The rate of the stored
+    cumulative friction dissipation over the last 10 s is compared with the time mean of
+    sum mu_k N |v| over the samples. Measured agreement 0.02 %; 2 % allows for sampling
+    and the few contacts near the stick band. mu_s in slip would be 20 % high."""
+    loaded = dh.load(dh.HORIZONTAL_WELL, "operation.mode=pick_up", "operation.surface_rpm=0",
+                     "simulation.duration=20")
+    path = tmp_path / "pick_up.h5"
+    result = run(loaded, path, overwrite=True)
+    assert result.complete
+    bundle, _ = bundle_from_loaded(loaded)
+    with h5py.File(path, "r") as f:
+        t = f["time"][:]
+        dissipated = f["energy/friction_dissipation"][:]
+        normal = f["string/normal_force"][:].astype(float)
+        speed = np.abs(f["string/axial_velocity"][:].astype(float))
+        stuck = f["string/stuck"][:]
+    window = t >= t[-1] - 10.0
+    assert not stuck[window].any()  # all sliding: the check is about the slip force
+    assert np.all(speed[window][:, normal[window].max(axis=0) > 0] > 0.01)  # >> v_b
+    # the plan's coefficients by hand: cased above 1100 m, open below
+    mid = 0.5 * (bundle.md_top + bundle.md_bottom)
+    mu_k = np.where(mid <= 1100.0, 0.20, 0.25)
+    expected = float(np.mean(np.sum(mu_k[None, :] * normal[window] * speed[window], axis=1)))
+    t_w = t[window]
+    measured = (dissipated[window][-1] - dissipated[window][0]) / (t_w[-1] - t_w[0])
+    assert expected > 1e4  # W: tens of kW, a real load
+    assert measured == pytest.approx(expected, rel=0.02)
 
 
 # ---------------------------------------------------------------------------------------

@@ -16,20 +16,11 @@ x_s. Putting x_s -> x_s + V tau into the V1 closed form reproduces the element t
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-try:  # plain import when tests/verification is on sys.path (pytest rootdir-less layout)
-    import friction_harness as fh
-except ImportError:  # pragma: no cover - package layout with __init__.py files
-    import importlib.util
-
-    _spec = importlib.util.spec_from_file_location(
-        "friction_harness", Path(__file__).with_name("friction_harness.py"))
-    fh = importlib.util.module_from_spec(_spec)
-    _spec.loader.exec_module(fh)
+from tests.verification import friction_harness as fh
 
 
 # ----------------------------------------------------------------------------------------
@@ -85,7 +76,9 @@ def v1_runs():
     return {d0: run_v1(d0, h) for d0, h in ((1e-4, 1e-5), (1e-5, 1e-5), (1e-6, 2e-6))}
 
 
+@pytest.mark.reference
 def test_v1_closed_form_reference_numbers():
+    """Reference only: the V1 closed form of this file reproduces the MODEL.md table."""
     cf = v1_closed_form(M, K, MU_S, MU_K, V_BELT, N_V1)
     # the formulas reproduce the MODEL.md table (printed to 5 significant digits)
     assert cf["period"] == pytest.approx(0.80083, abs=5e-6)

@@ -70,8 +70,10 @@ def test_v12_torque_speed_line_linear():
         # the slope returned is the slope of that line, the same at every point
         assert dt == pytest.approx(SLOPE, rel=1e-12)
         assert dt == pytest.approx(-T_STALL / (W_NOLOAD - W_STALL), rel=1e-10)
-        # T_m = eta dp V_r / 2 pi at every point
-        assert t == pytest.approx(ETA * dp * V_R / (2 * math.pi), rel=1e-14)
+        # power balance: the shaft gets eta of the hydraulic power of the flow that passes
+        # the rotor, the pump flow less the leakage dp / R_leak (T w = eta dp (Q - dp/R))
+        assert t * w == pytest.approx(ETA * dp * (Q400 - dp / R_LEAK), rel=1e-10)
+        assert 0.0 < dp < DP_MAX
     # below the stall-pressure speed the torque is held at the stall value
     for w in (-1.0, 0.0, 0.5 * W_STALL, 0.999 * W_STALL):
         assert motor(w)[1] == pytest.approx(T_STALL, rel=1e-14)
@@ -143,8 +145,11 @@ def test_no_flow_rotor_turned_is_a_linear_brake():
     w_lim = 2.0 * math.pi * DP_MAX / (R_LEAK * V_R)  # 2.64 rad/s builds dp_max
     for w in (0.1, 1.0, 0.99 * w_lim):
         dp, t, dt = motor(w, flow=0.0)
-        # dp = -R_leak V_r w / (2 pi), T = slope * w while |dp| < dp_max: rounding only
-        assert dp == pytest.approx(-R_LEAK * V_R * w / (2 * math.pi), rel=1e-14)
+        # a passive linear brake while |dp| < dp_max: the motor pumps against the turning
+        # (dp < 0), absorbs shaft power (T w < 0), twice the speed twice the torque, and
+        # T = slope * w with the slope of the loaded line (rounding only)
+        assert dp < 0.0 and t * w < 0.0
+        assert motor(0.5 * w, flow=0.0)[0] == pytest.approx(0.5 * dp, rel=1e-12)
         assert t == pytest.approx(SLOPE * w, rel=1e-12)
         assert dt == pytest.approx(SLOPE, rel=1e-12)
     assert motor(0.0, flow=0.0)[:2] == (0.0, 0.0)

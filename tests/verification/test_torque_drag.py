@@ -189,8 +189,9 @@ def _rel_errors(mu, seg_len):
 V5_TABLE = [(0.20, 381.2, 192.8, 4.36), (0.25, 412.7, 157.9, 5.45), (0.30, 448.7, 118.0, 6.54)]
 
 
+@pytest.mark.reference
 def test_v5_closed_form_reproduces_table():
-    """Our closed form against the printed table, to its printed precision."""
+    """Reference only: our closed form against the printed table, to its precision."""
     for mu, pu, so, tq in V5_TABLE:
         ref = v5_closed_form(mu)
         # half a unit of the last printed digit
@@ -208,8 +209,9 @@ def test_v5_closed_form_reproduces_table():
     assert math.pi / 6 + s3 - 2 + s3 - math.pi / 3 == pytest.approx(0.94050, abs=5e-6)
 
 
+@pytest.mark.reference
 def test_v5_closed_form_against_ode():
-    """Independent check of the closed form: the Sheppard ODE with |·| solved by RK45."""
+    """Reference only: the closed form against the Sheppard ODE with |·| solved by RK45."""
     mu = 0.25
 
     def rhs(s, y, sign):
