@@ -102,3 +102,23 @@ def test_bad_force_table_is_an_input_error(tmp_path):
         simulation.run(load_plan(PLAN, [f"string.agitator.force_table={bad}"]),
                        tmp_path / "x.h5", overwrite=True)
     assert "time_s" in str(info.value)
+
+
+def test_mean_force_pushes_downhole(tmp_path):
+    """The sign of the agitator force (downhole positive, MODEL.md 7.1 F_0): a steady
+    push on the string hanging off bottom is carried by the hook, so +20 kN raises the
+    hookload and -20 kN lowers it, by at most 20 kN (the wall friction takes some: the
+    string rotates at 60 rpm but the push also moves it axially; measured 78 %). A zero
+    mean sine cannot show the sign; this can, wherever in the force path it is lost."""
+    common = ["simulation.duration=10", "string.agitator.force_amplitude=0"]
+    hookload = {}
+    for f0 in (0.0, 20e3, -20e3):
+        out = _run(tmp_path, f"mean{f0:+.0f}", common + [f"string.agitator.mean_force={f0}"])
+        hookload[f0] = summarize(out)["hookload_mean"]
+        with h5py.File(out) as f:
+            # as recorded, from the first step on (sample 0 is the static initial state)
+            np.testing.assert_array_equal(f["agitator/force"][1:], f0)
+    up = hookload[20e3] - hookload[0.0]
+    down = hookload[-20e3] - hookload[0.0]
+    assert 10e3 < up <= 20e3, up
+    assert -20e3 <= down < -10e3, down

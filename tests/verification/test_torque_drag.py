@@ -55,6 +55,32 @@ def test_normal_force_sign_convention_build_under_tension_subtracts():
     np.testing.assert_allclose(got, twin, rtol=1e-14)
 
 
+def test_dynamic_kernel_follows_the_same_sign_convention():
+    """The dynamic model's normal force (drillsim.kernels.normal_force) against physics,
+    not its formula: in a build, a tension T = W sin a / da lifts the pipe off the low
+    side exactly as far as gravity pushes it down (N = 0); more tension presses it on the
+    high side, linearly; compression and slack always press, with N growing with |T|."""
+    from drillsim.kernels.normal_force import soft_string_normal_force as n_dyn
+
+    W, a, da = 2000.0, math.radians(45.0), math.radians(5.0)
+    sin_a = math.sin(a)
+    t_float = W * sin_a / da  # the tension at which the pipe floats
+    assert n_dyn(t_float, W, sin_a, da, 0.0) == pytest.approx(0.0, abs=1e-9 * W)
+    # slack pipe: its weight only
+    assert n_dyn(0.0, W, sin_a, da, 0.0) == pytest.approx(W * sin_a, rel=1e-15)
+    # between slack and floating the contact force falls; beyond, it rises again
+    tensions = np.linspace(0.0, 3 * t_float, 31)
+    forces = np.array([n_dyn(t, W, sin_a, da, 0.0) for t in tensions])
+    k = int(np.argmin(forces))
+    assert tensions[k] == pytest.approx(t_float, rel=1e-12)
+    assert np.all(np.diff(forces[: k + 1]) < 0) and np.all(np.diff(forces[k:]) > 0)
+    # under compression the curvature adds to the weight: more than the slack value
+    for t in (-1e3, -1e4, -1e5):
+        assert n_dyn(t, W, sin_a, da, 0.0) > W * sin_a
+    # a drop (da < 0) under tension: both push the same way
+    assert n_dyn(t_float, W, sin_a, -da, 0.0) == pytest.approx(2 * W * sin_a, rel=1e-12)
+
+
 # ---------------------------------------------------------------------------------------
 # V3 capstan
 # ---------------------------------------------------------------------------------------
