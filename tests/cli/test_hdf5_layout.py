@@ -6,8 +6,6 @@ shape, `units` and `description`; the root attributes; dimension scales; xarray
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 from datetime import datetime
 from pathlib import Path
 
