@@ -255,47 +255,45 @@ def test_sample_count_at_the_output_interval(tmp_path, interval):
         assert integrator["output_interval"] == pytest.approx(interval)
 
 
-def _chunks_of_a_run(tmp_path, monkeypatch, duration: float) -> tuple[list[int], list[int]]:
-    """Samples asked of the solver per chunk and samples per append to the file."""
+CHUNK_LIMIT = 5000  # drillsim.simulation caps a chunk at 5000 samples
+
+
+def test_memory_does_not_grow_with_duration(tmp_path, monkeypatch):
+    """The samples in memory are bounded by a chunk, not by the duration: the solver is
+    asked for at most CHUNK_LIMIT samples at a time and each chunk is appended to the file
+    before the next is computed. A run of 60 s (6001 samples, more than one chunk can
+    hold) needs at least two chunks of the run loop whatever the machine's speed. (The
+    peak memory itself is a figure of scripts/bench.py.)"""
     from drillsim import output, simulation
     from drillsim.config.loader import load_plan
     from drillsim.solvers.fixed import FixedStepSolver
 
-    asked, written = [], []
+    events = []  # ("compute", m) and ("write", m) in the order they happen
     real_chunk, real_append = FixedStepSolver.run_chunk, output.RunWriter.append
 
     def run_chunk(self, m):
-        asked.append(m)
+        events.append(("compute", m))
         return real_chunk(self, m)
 
     def append(self, time, *rest):
-        written.append(len(time))
+        events.append(("write", len(time)))
         return real_append(self, time, *rest)
 
     monkeypatch.setattr(FixedStepSolver, "run_chunk", run_chunk)
     monkeypatch.setattr(output.RunWriter, "append", append)
-    # small chunks (the default grows them to up to 5000 samples): many chunks per run
-    monkeypatch.setattr(simulation, "CHUNK_WALL_TARGET", 0.02)
-    out = tmp_path / f"run{duration:g}.h5"
+    duration = 60.0
+    samples = round(duration / INTERVAL) + 1
+    assert samples > CHUNK_LIMIT
+    out = tmp_path / "run60.h5"
     simulation.run(load_plan(HORIZONTAL), out, overwrite=True, duration=duration)
     with h5py.File(out, "r") as f:
-        assert f["time"].shape[0] == round(duration / INTERVAL) + 1
-    return asked, written
-
-
-def test_memory_does_not_grow_with_duration(tmp_path, monkeypatch):
-    """A run 10x longer holds no more samples in memory: the solver is asked for chunks
-    of at most CHUNK_LIMIT samples and each is appended to the file before the next, so
-    the buffers are bounded by the chunk, not the duration. (The peak memory itself is a
-    figure of scripts/bench.py.)"""
-    CHUNK_LIMIT = 5000  # drillsim.simulation caps a chunk at 5000 samples
-    counts = {}
-    for duration in (2.0, 20.0):
-        asked, written = _chunks_of_a_run(tmp_path, monkeypatch, duration)
-        # everything computed is written, chunk by chunk (the first sample on its own)
-        assert sum(written) == round(duration / INTERVAL) + 1
-        assert written[1:] == [m for m in asked if m > 0]
-        assert max(asked) <= CHUNK_LIMIT
-        counts[duration] = len(written)
-    # more chunks for the longer run, not bigger buffers
-    assert counts[20.0] > counts[2.0]
+        assert f["time"].shape[0] == samples
+    computed = [m for kind, m in events if kind == "compute" and m > 0]
+    written = [m for kind, m in events if kind == "write"]
+    assert max(computed) <= CHUNK_LIMIT
+    assert sum(written) == samples and written[0] == 1  # the initial sample on its own
+    assert len(computed) >= 2
+    # every chunk goes to disk before the next one is computed
+    loop = [e for e in events if e[1] > 0][1:]  # after the compile call and first sample
+    assert loop == [e for pair in zip([("compute", m) for m in computed],
+                                      [("write", m) for m in computed]) for e in pair]
