@@ -1,19 +1,18 @@
 """The output file (PRODUCT.md "The output (HDF5)"): every dataset of the table with its
 shape, `units` and `description`; the root attributes; dimension scales; xarray
 (engine h5netcdf) opens the groups; the run is written in chunks at
-`simulation.output.interval`, and memory does not grow with the duration."""
+`simulation.output.interval`, and the samples in memory do not grow with the duration."""
 
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 from datetime import datetime
 from pathlib import Path
 
 import h5py
 import numpy as np
 import pytest
+import xarray as xr  # the test extra: xarray with DataTree, and h5netcdf
 from typer.testing import CliRunner
 
 import drillsim
@@ -175,8 +174,6 @@ def test_dimension_scales(horizontal):
 
 # --------------------------------------------------------------------------- xarray
 def test_xarray_opens_the_groups(horizontal):
-    xr = pytest.importorskip("xarray")
-    pytest.importorskip("h5netcdf")
     with h5py.File(horizontal, "r") as f:
         t = f["time"][:]
         md = f["string/md"][:]
@@ -214,9 +211,6 @@ def test_xarray_opens_the_groups(horizontal):
 def test_xarray_datatree_labels_the_groups_with_time(horizontal):
     """In netCDF terms /time is a dimension of the root group shared by the groups;
     a DataTree hands the coordinate down to each of them."""
-    xr = pytest.importorskip("xarray")
-    if not hasattr(xr, "open_datatree"):
-        pytest.skip("xarray without DataTree")
     with h5py.File(horizontal, "r") as f:
         t = f["time"][:]
     tree = xr.open_datatree(horizontal, engine="h5netcdf")
@@ -231,7 +225,6 @@ def test_xarray_datatree_labels_the_groups_with_time(horizontal):
 
 
 def test_xarray_opens_an_incomplete_run(tmp_path):
-    xr = pytest.importorskip("xarray")
     out = tmp_path / "blowup.h5"
     result = CliRunner().invoke(app, [
         "run", str(HORIZONTAL), "-o", str(out), "--duration", "2", "--quiet",
@@ -262,34 +255,45 @@ def test_sample_count_at_the_output_interval(tmp_path, interval):
         assert integrator["output_interval"] == pytest.approx(interval)
 
 
-_RSS_SCRIPT = """
-import resource, sys
-import drillsim.simulation
-from drillsim.cli import app
-# smaller chunks (the default grows them to up to 5000 samples, ~40 MB of buffers,
-# which would blur the comparison); the question is only whether memory follows nt
-assert hasattr(drillsim.simulation, "CHUNK_WALL_TARGET")
-drillsim.simulation.CHUNK_WALL_TARGET = 0.05
-try:
-    app(["run", sys.argv[1], "-o", sys.argv[2], "--duration", sys.argv[3], "--quiet"])
-except SystemExit as exc:
-    assert exc.code in (0, None), exc.code
-print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)  # KiB on Linux
-"""
+CHUNK_LIMIT = 5000  # drillsim.simulation caps a chunk at 5000 samples
 
 
-@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="ru_maxrss units")
-def test_memory_does_not_grow_with_duration(tmp_path):
-    """A run 10x longer needs no more memory: the samples go to disk in chunks.
-    (100 s of the along-string histories would be about 60 MB in float64.)"""
-    peaks = {}
-    for duration in (10, 100):
-        out = tmp_path / f"run{duration}.h5"
-        proc = subprocess.run([sys.executable, "-c", _RSS_SCRIPT, str(HORIZONTAL), str(out),
-                               str(duration)], capture_output=True, text=True, timeout=300,
-                              check=False)
-        assert proc.returncode == 0, proc.stderr
-        peaks[duration] = int(proc.stdout.strip().splitlines()[-1]) / 1024  # MiB
-        with h5py.File(out, "r") as f:
-            assert f["time"].shape[0] == duration * 100 + 1
-    assert peaks[100] - peaks[10] < 20, peaks
+def test_memory_does_not_grow_with_duration(tmp_path, monkeypatch):
+    """The samples in memory are bounded by a chunk, not by the duration: the solver is
+    asked for at most CHUNK_LIMIT samples at a time and each chunk is appended to the file
+    before the next is computed. A run of 60 s (6001 samples, more than one chunk can
+    hold) needs at least two chunks of the run loop whatever the machine's speed. (The
+    peak memory itself is a figure of scripts/bench.py.)"""
+    from drillsim import output, simulation
+    from drillsim.config.loader import load_plan
+    from drillsim.solvers.fixed import FixedStepSolver
+
+    events = []  # ("compute", m) and ("write", m) in the order they happen
+    real_chunk, real_append = FixedStepSolver.run_chunk, output.RunWriter.append
+
+    def run_chunk(self, m):
+        events.append(("compute", m))
+        return real_chunk(self, m)
+
+    def append(self, time, *rest):
+        events.append(("write", len(time)))
+        return real_append(self, time, *rest)
+
+    monkeypatch.setattr(FixedStepSolver, "run_chunk", run_chunk)
+    monkeypatch.setattr(output.RunWriter, "append", append)
+    duration = 60.0
+    samples = round(duration / INTERVAL) + 1
+    assert samples > CHUNK_LIMIT
+    out = tmp_path / "run60.h5"
+    simulation.run(load_plan(HORIZONTAL), out, overwrite=True, duration=duration)
+    with h5py.File(out, "r") as f:
+        assert f["time"].shape[0] == samples
+    computed = [m for kind, m in events if kind == "compute" and m > 0]
+    written = [m for kind, m in events if kind == "write"]
+    assert max(computed) <= CHUNK_LIMIT
+    assert sum(written) == samples and written[0] == 1  # the initial sample on its own
+    assert len(computed) >= 2
+    # every chunk goes to disk before the next one is computed
+    loop = [e for e in events if e[1] > 0][1:]  # after the compile call and first sample
+    assert loop == [e for pair in zip([("compute", m) for m in computed],
+                                      [("write", m) for m in computed]) for e in pair]
