@@ -1,8 +1,8 @@
 """The on-disk numba cache can never serve a stale kernel (drillsim/kernels/__init__.py).
 
 Numba validates a cached function by the timestamp of its own source file only. A
-kernel that inlines a function of another file (tuning's batch kernels inline
-torque_drag's segment step; the step kernel inlines layout constants) would keep its
+kernel that inlines a function of another file (the broomstick batch kernels
+inline the torque-and-drag segment step of kernels/torque_drag.py; the step kernel inlines layout constants) would keep its
 old machine code after an edit of that other file. drillsim keys the cache folder by a
 hash of every .py file of the package, so any edit gets a fresh folder.
 
@@ -26,23 +26,23 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 
 # T_top of a rotating string (no friction term): T_bit + sum W cos(a) over the segments,
-# by tuning._trip_tops, which inlines torque_drag._segment_step from the other file
+# by kernels.broomstick.trip_tops, which inlines kernels.torque_drag.segment_step
 SCRIPT = """
 import json, math, sys
 import numpy as np
 import numba
 import drillsim
-from drillsim import tuning
+from drillsim.kernels import broomstick
 W = np.array([1000.0, 2000.0, 3000.0])
 inc = np.array([0.0, 0.5, 1.0])
 zero = np.zeros(3)
 out = np.empty(1)
-tuning._trip_tops(W, inc, zero, zero, zero, np.array([0]), np.array([3]),
-                  np.array([-500.0]), 0.2, 0.3, 0.0, out)
+broomstick.trip_tops(W, inc, zero, zero, zero, np.array([0]), np.array([3]),
+                     np.array([-500.0]), 0.2, 0.3, 0.0, out)
 print(json.dumps({"file": drillsim.__file__, "cache_dir": numba.config.CACHE_DIR,
                   "top": float(out[0]),
-                  "hits": sum(tuning._trip_tops.stats.cache_hits.values()),
-                  "misses": sum(tuning._trip_tops.stats.cache_misses.values())}))
+                  "hits": sum(broomstick.trip_tops.stats.cache_hits.values()),
+                  "misses": sum(broomstick.trip_tops.stats.cache_misses.values())}))
 """
 W_COS = 1000.0 + 2000.0 * 0.8775825618903728 + 3000.0 * 0.5403023058681398
 
@@ -76,13 +76,15 @@ def test_an_edit_of_an_inlined_function_in_another_file_recompiles(tmp_path):
     assert again["hits"] >= 1 and again["misses"] == 0, again  # served from the cache
     assert again["top"] == first["top"]
 
-    # edit only torque_drag.py: tuning.py (the file numba checks) keeps its timestamp
-    tuning_stat = (copy / "drillsim" / "tuning.py").stat().st_mtime_ns
-    source = copy / "drillsim" / "torque_drag.py"
+    # edit only kernels/torque_drag.py: broomstick.py (the file numba checks) keeps its
+    # timestamp
+    caller = copy / "drillsim" / "kernels" / "broomstick.py"
+    tuning_stat = caller.stat().st_mtime_ns
+    source = copy / "drillsim" / "kernels" / "torque_drag.py"
     text = source.read_text()
     assert text.count(ORIGINAL) == 1, "test bug: the line to edit has moved"
     source.write_text(text.replace(ORIGINAL, EDITED))
-    assert (copy / "drillsim" / "tuning.py").stat().st_mtime_ns == tuning_stat
+    assert caller.stat().st_mtime_ns == tuning_stat
 
     edited = _compute(copy, cache)
     assert edited["top"] == pytest.approx(-500.0 + 2.0 * W_COS, rel=1e-12), edited
@@ -95,7 +97,7 @@ def _numba_modules() -> list[str]:
     names = []
     for path in sorted(package.rglob("*.py")):
         text = path.read_text()
-        if "njit" in text or "@kernel" in text:
+        if "njit" in text or "@kernel" in text or "@exact_kernel" in text:
             names.append(".".join(path.relative_to(ROOT).with_suffix("").parts))
     return names
 
@@ -104,7 +106,7 @@ def test_every_jitted_function_caches_in_the_keyed_folder(tmp_path):
     """Imported first, in a fresh interpreter, each module that jits functions puts
     their cache in the keyed folder (not numba's default __pycache__)."""
     modules = _numba_modules()
-    assert "drillsim.torque_drag" in modules and "drillsim.kernels.step" in modules
+    assert "drillsim.kernels.torque_drag" in modules and "drillsim.kernels.step" in modules
     script = """
 import importlib, json, sys
 from numba.core.registry import CPUDispatcher
@@ -126,4 +128,4 @@ print(json.dumps({"cache_dir": numba.config.CACHE_DIR, "functions": found}))
         for function, path in data["functions"].items():
             assert path.startswith(data["cache_dir"]), (name, function, path)
             jitted += 1
-    assert jitted > 20  # the kernels, torque_drag's and tuning's
+    assert jitted > 20  # the simulation, torque-and-drag and broomstick kernels
