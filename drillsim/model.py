@@ -14,15 +14,25 @@ import numpy as np
 
 from drillsim import layout as L
 from drillsim.config.schema import WellPlan
+from drillsim.kernels.enums import (
+    BIT_MODELS,
+    BLOCK_AUTODRILLER,
+    BLOCK_HOLD,
+    BLOCK_VELOCITY,
+    COUPLINGS,
+    MOTOR_PDM,
+    NF_TENSIONS,
+    TD_CONTROLS,
+    TD_INDUCTION,
+    TD_MODELS,
+    TD_PRESCRIBED,
+)
 from drillsim.kernels.friction import N_FRICTION_STATES
 from drillsim.params import RPM, build_bundle
 from drillsim.segments import SegmentBundle
 from drillsim.trajectory import Trajectory
 
 BHA_EXCLUDED = ("drill_pipe", "hwdp")
-
-BIT_MODELS = {"off_bottom": 0.0, "yigit": 1.0, "spring": 2.0, "detournay": 3.0}
-BLOCK_HOLD, BLOCK_VELOCITY, BLOCK_AUTODRILLER = 0.0, 1.0, 2.0
 
 REFERENCES = {
     "string": "Sarker, Rideout & Butt (2017), J. Petroleum Sci. Eng. 150:272-287",
@@ -120,10 +130,6 @@ def node_parameters(plan: WellPlan, bundle: SegmentBundle) -> np.ndarray:
     return NP
 
 
-TD_MODELS = {"prescribed": 0.0, "induction": 1.0}
-TD_CONTROLS = {"none": 0.0, "pi": 1.0, "soft_torque": 2.0}
-
-
 def characteristic_impedance(bundle: SegmentBundle) -> float:
     """Z_c = J' c_t = sqrt(k_t L * J / L) of the top segment, N m s/rad (torsional waves)."""
     return float(math.sqrt(bundle.k_torsion[0] * bundle.length[0] * bundle.inertia[0]
@@ -134,7 +140,7 @@ def _top_drive_parameters(plan: WellPlan, bundle: SegmentBundle, SP: np.ndarray,
                           sliding: bool) -> None:
     td = plan.top_drive
     # sliding: the top drive is locked (prescribed zero speed)
-    SP[L.SP_TD_MODEL] = 0.0 if sliding else TD_MODELS[td.model]
+    SP[L.SP_TD_MODEL] = TD_PRESCRIBED if sliding else TD_MODELS[td.model]
     SP[L.SP_TD_CONTROL] = TD_CONTROLS[td.control]
     pole_pairs = td.poles / 2
     SP[L.SP_TD_POLE_PAIRS] = pole_pairs
@@ -196,7 +202,7 @@ def _check_operating_point(plan: WellPlan, bundle: SegmentBundle, SP: np.ndarray
             "operation.flow_rate",
             "a mud motor drives the bit only with flow: give a flow rate > 0 (e.g. '400 gpm') "
             "or replace the mud_motor by a collar"))
-    if SP[L.SP_TD_MODEL] == 1.0 and op.surface_rpm != 0:
+    if SP[L.SP_TD_MODEL] == TD_INDUCTION and op.surface_rpm != 0:
         omega = op.surface_rpm * RPM
         need = float(static.off_bottom_torque)
         if on_bottom and not motor:
@@ -277,8 +283,8 @@ def build_model(plan: WellPlan, trajectory: Trajectory, bundle: SegmentBundle | 
     SP[L.SP_V_B] = sim.stick_band
     SP[L.SP_DELTA0] = sim.asperity_deflection
     SP[L.SP_ZETA_A] = sim.asperity_damping_ratio
-    SP[L.SP_COUPLING] = 0.0 if sim.friction_coupling == "resultant" else 1.0
-    SP[L.SP_NF_AVG] = 1.0 if sim.normal_force_tension == "average" else 0.0
+    SP[L.SP_COUPLING] = COUPLINGS[sim.friction_coupling]
+    SP[L.SP_NF_AVG] = NF_TENSIONS[sim.normal_force_tension]
     SP[L.SP_BLOCK_WEIGHT] = rig.block_weight
     notes: list[str] = []
 
@@ -365,7 +371,7 @@ def build_model(plan: WellPlan, trajectory: Trajectory, bundle: SegmentBundle | 
                 SP = np.concatenate([SP, times, forces])
         if component.type == "mud_motor":
             motor = True
-            SP[L.SP_MOTOR] = 1.0
+            SP[L.SP_MOTOR] = MOTOR_PDM
             SP[L.SP_PDM_VR] = component.displacement_per_rev
             SP[L.SP_PDM_ETA] = component.efficiency
             SP[L.SP_PDM_RLEAK] = component.leakage_resistance

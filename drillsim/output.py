@@ -30,48 +30,16 @@ import numpy as np
 from drillsim import __version__
 from drillsim import layout as L
 
-# (group/name, layout channel, units, description)
-SCALAR_CHANNELS = [
-    ("bit/weight_on_bit", L.O_WOB, "N", "weight on bit: contact force of the rock on the bit"),
-    ("bit/torque_on_bit", L.O_TOB, "N m", "torque on bit from the rock"),
-    ("bit/angular_velocity", L.O_BIT_OMEGA, "rad/s", "bit rotary speed (rotor with a mud motor)"),
-    ("bit/rate_of_penetration", L.O_ROP, "m/s", "rate at which the rock face advances"),
-    ("bit/in_contact", L.O_CONTACT, "1", "1 while the bit touches the rock, 0 bouncing/off bottom"),
-    ("bit/penetration", L.O_PENETRATION, "m", "bit position minus the mean rock face (on bottom: about WOB / contact stiffness)"),
-    ("surface/hookload", L.O_HOOKLOAD, "N", "hookload as measured: drill-line force - hook weight + rig.block_weight"),
-    ("surface/torque", L.O_SURF_TORQUE, "N m", "torque transmitted by the quill into the string"),
-    ("surface/top_drive_angular_velocity", L.O_TD_OMEGA, "rad/s", "quill rotary speed"),
-    ("surface/block_position", L.O_BLOCK_POS, "m", "travelling-block displacement, downhole positive"),
-]
-MOTOR_CHANNELS = [
-    ("motor/differential_pressure", L.O_MOTOR_DP, "Pa", "pressure drop across the power section"),
-    ("motor/torque", L.O_MOTOR_TORQUE, "N m", "torque of the power section on the rotor"),
-    ("motor/rotor_relative_speed", L.O_ROTOR_REL, "rad/s", "rotor speed relative to the housing"),
-]
-AGITATOR_CHANNELS = [
-    ("agitator/force", L.O_AG_FORCE, "N", "axial force of the agitator on the string, downhole positive"),
-]
-NODE_CHANNELS = [
-    ("string/axial_force", L.ON_AXIAL_FORCE, "N", "effective axial force at the node (mean of the springs around it), tension positive"),
-    ("string/torque", L.ON_TORQUE, "N m", "torque at the node (mean of the springs around it)"),
-    ("string/axial_velocity", L.ON_AXIAL_VEL, "m/s", "axial velocity, downhole positive"),
-    ("string/angular_velocity", L.ON_ANG_VEL, "rad/s", "rotary speed"),
-    ("string/normal_force", L.ON_NORMAL, "N", "wall normal force on the segment (soft-string, instantaneous)"),
-    ("string/friction_force", L.ON_FRICTION, "N", "axial component of the wall friction force on the pipe, downhole positive"),
-    ("string/friction_torque", L.ON_FRICTION_TORQUE, "N m", "wall friction torque on the pipe"),
-    ("string/stuck", L.ON_STUCK, "1", "1 where the wall contact is sticking"),
-]
-ENERGY_CHANNELS = [
-    ("energy/top_drive_work", L.E_TOP_DRIVE, "J", "cumulative work of the top drive on the string"),
-    ("energy/block_work", L.E_BLOCK, "J", "cumulative work of the drawworks through the drill line"),
-    ("energy/agitator_work", L.E_AGITATOR, "J", "cumulative work of the agitator force"),
-    ("energy/gravity_work", L.E_GRAVITY, "J", "cumulative work of buoyed gravity"),
-    ("energy/friction_dissipation", L.E_FRICTION, "J", "cumulative energy dissipated at the wall contacts"),
-    ("energy/damping_dissipation", L.E_DAMPING, "J", "cumulative energy dissipated in dampers"),
-    ("energy/bit_work", L.E_BIT, "J", "cumulative work of the bit on the rock"),
-    ("energy/motor_work", L.E_MOTOR, "J", "cumulative mechanical work of the mud motor"),
-    ("energy/mechanical_energy", None, "J", "kinetic + elastic energy of the string, hook and rotor"),
-]
+# (group/name, layout channel, units, description), all from the declaration in
+# drillsim.layout.tables: bit/ and surface/ always, motor/ and agitator/ when present
+SCALAR_CHANNELS = L.rows_of(L.tables.OUTPUTS, "bit/") + L.rows_of(L.tables.OUTPUTS, "surface/")
+MOTOR_CHANNELS = L.rows_of(L.tables.OUTPUTS, "motor/")
+AGITATOR_CHANNELS = L.rows_of(L.tables.OUTPUTS, "agitator/")
+NODE_CHANNELS = L.rows_of(L.tables.NODE_OUTPUTS)
+_MECH = L.tables.MECHANICAL_ENERGY
+ENERGY_CHANNELS = L.rows_of(L.tables.ENERGY) + [
+    (_MECH.dataset, None, _MECH.unit, _MECH.description)]
+_DEPTH = L.tables.BIT_DEPTH
 
 
 def check_writable(path: Path, overwrite: bool) -> None:
@@ -143,7 +111,8 @@ class RunWriter:
         writer = cls(Path(path), n, motor, agitator, chunk=chunk)
         for name, _, units, desc in writer._scalar_channels() + ENERGY_CHANNELS:
             writer._create(f, name, (0,), (None,), (chunk,), units, desc)
-        writer._create(f, "bit/depth", (0,), (None,), (chunk,), "m", "measured depth of the bit")
+        writer._create(f, _DEPTH.dataset, (0,), (None,), (chunk,), _DEPTH.unit,
+                       _DEPTH.description)
         for name, _, units, desc in NODE_CHANNELS:
             # along-string histories in float32 (7 digits): half the size, no compression
             # cost in the run loop; the scalar channels stay float64
@@ -189,7 +158,7 @@ class RunWriter:
             put("time", time)
             for name, ch, _, _ in self._scalar_channels():
                 put(name, out[ch, :m])
-            put("bit/depth", bit_depth[:m])
+            put(_DEPTH.dataset, bit_depth[:m])
             for name, ch, _, _ in NODE_CHANNELS:
                 put(name, onode[ch, :m, :])
             for name, ch, _, _ in ENERGY_CHANNELS:

@@ -7,7 +7,8 @@ loop and `rhs` into the smooth right-hand side for LSODA.
 Compiled kernels are cached on disk (`cache=True`). Numba checks only the timestamp of
 a function's own file, so a kernel that inlines a changed kernel from another file
 would be served stale; the cache folder is therefore keyed by a hash of all kernel
-sources (unless NUMBA_CACHE_DIR is set by the user).
+sources and of the layout declaration, whose index constants are compiled into the
+kernels (unless NUMBA_CACHE_DIR is set by the user).
 """
 
 import hashlib
@@ -17,9 +18,10 @@ from pathlib import Path
 
 def _cache_dir() -> Path:
     here = Path(__file__).parent
+    layout = here.parent / "layout"
     digest = hashlib.sha256()
-    for source in sorted(here.glob("*.py")):
-        digest.update(source.name.encode())
+    for source in sorted(here.glob("*.py")) + sorted(layout.glob("*.py")):
+        digest.update(f"{source.parent.name}/{source.name}".encode())
         digest.update(source.read_bytes())
     base = Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache"))
     return base / "drillsim" / "numba" / digest.hexdigest()[:16]

@@ -23,11 +23,12 @@ springs/dampers to ground whose explicit force is already in P (the bit contact,
 bit-torque slope): P is corrected to P - kx h u' - cx (u' - u), i.e. the spring is
 taken at the new position and the damper at the new velocity.
 
-Friction state per contact, one row of `fs` (see drillsim.layout):
-    0 q_ax, 1 q_tan           asperity deflection, m
-    2 mode_ax, 3 armed_ax,    0 STICK / 1 SLIP; armed flag (resultant: the only mode)
-    4 g_ax, 5 g_tan           last slip direction (unit vector / signs)
-    6 mode_tan, 7 armed_tan   (independent coupling only)
+Friction state per contact, one row of `fs`, columns declared in drillsim.layout.tables
+(FRICTION_STATES):
+    Q_AX, Q_TAN              asperity deflection, m
+    MODE_AX, ARMED_AX        STICK / SLIP; armed flag (resultant: the only mode)
+    G_AX, G_TAN              last slip direction (unit vector / signs)
+    MODE_TAN, ARMED_TAN      (independent coupling only)
 """
 
 from __future__ import annotations
@@ -35,12 +36,21 @@ from __future__ import annotations
 import math
 
 from drillsim.kernels.jit import kernel
+from drillsim.layout import (  # noqa: F401 - N_FRICTION_STATES re-exported for the model
+    ARMED_AX,
+    ARMED_TAN,
+    G_AX,
+    G_TAN,
+    MODE_AX,
+    MODE_TAN,
+    N_FRICTION_STATES,
+    Q_AX,
+    Q_TAN,
+)
 
+# values of the MODE_* columns
 STICK = 0.0
 SLIP = 1.0
-
-Q_AX, Q_TAN, MODE_AX, ARMED_AX, G_AX, G_TAN, MODE_TAN, ARMED_TAN = range(8)
-N_FRICTION_STATES = 8
 
 
 @kernel
