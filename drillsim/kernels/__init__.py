@@ -1,8 +1,11 @@
 """Numba kernels: SI floats and flat float64 arrays only.
 
 Nothing in this package imports pydantic, h5py, typer or a config object (a test checks
-it). Each module is one physical sub-model; `step` assembles them into the fixed-step
-loop and `rhs` into the smooth right-hand side for LSODA.
+it). Layers (docs/architecture.md): one module per physical sub-model (`friction`,
+`normal_force`, `bit_rock`, `mud_motor`, `top_drive`, `boundaries`); the force assembly
+that binds them to the plan's SP / NP (`assembly`, `wall_contact`, `drive_law`, with
+the mode codes of `enums`); the time schemes `step` (fixed step) and `rhs` (smooth
+dy/dt for LSODA); `sampling` for the output channels of a state.
 
 Compiled kernels are cached on disk (`cache=True`). Numba checks only the timestamp of
 a function's own file, so a kernel that inlines a changed kernel from another file

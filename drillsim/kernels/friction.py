@@ -23,6 +23,9 @@ springs/dampers to ground whose explicit force is already in P (the bit contact,
 bit-torque slope): P is corrected to P - kx h u' - cx (u' - u), i.e. the spring is
 taken at the new position and the damper at the new velocity.
 
+`smooth_friction_direction` is the smooth (tanh) kinetic law of the LSODA path
+(MODEL.md 3.4), without asperity or static friction.
+
 Friction state per contact, one row of `fs`, columns declared in drillsim.layout.tables
 (FRICTION_STATES):
     Q_AX, Q_TAN              asperity deflection, m
@@ -202,3 +205,23 @@ def contact_independent(u_ax, u_tan, P_ax, P_tan, m_ax, m_tan, h, N, mu_s, mu_k,
     ut, Ft = contact_1d(u_tan, P_tan, m_tan, h, N, mu_s, mu_k, delta0, zeta, v_b, kx_tan, cx_tan,
                         fs, j, Q_TAN, MODE_TAN, ARMED_TAN, G_TAN)
     return ua, ut, Fa, Ft
+
+
+@kernel
+def smooth_friction_direction(u_ax, u_tan, v_s, independent):
+    """(g_ax, g_tan) with F = mu_k N g: the smooth friction of the LSODA path (MODEL.md
+    3.4) as a fraction of mu_k N; no asperity, no static friction.
+
+    resultant: g = tanh(|u| / v_s) u / |u| (|g| <= 1, along the sliding velocity);
+    independent: g = (tanh(u_ax / v_s), tanh(u_tan / v_s)). Smooth at u = 0, where
+    tanh(s/v_s)/s -> (1 - (s/v_s)^2 / 3) / v_s.
+    """
+    if independent:
+        return math.tanh(u_ax / v_s), math.tanh(u_tan / v_s)
+    s = math.sqrt(u_ax * u_ax + u_tan * u_tan)
+    x = s / v_s
+    if x < 1.0e-4:
+        phi = (1.0 - x * x / 3.0) / v_s
+    else:
+        phi = math.tanh(x) / s
+    return phi * u_ax, phi * u_tan

@@ -1,10 +1,31 @@
 """The one decorator every kernel uses: numba njit, cached on disk, fast math without
-the no-NaN/no-Inf assumptions (the solver must still detect a non-finite state)."""
+the no-NaN/no-Inf assumptions (the solver must still detect a non-finite state).
+
+`@kernel` compiles a function of its own (a sub-model kernel, an integrator; LLVM may
+still inline it into a caller). `@kernel(inline=True)` marks a piece of the force
+assembly that numba splices into each caller before LLVM sees it (numba
+`inline="always"`), as if its code were written out there.
+
+Bit-for-bit results across a refactor. With `reassoc` and `contract`, LLVM orders the
+factors of a product and fuses multiply-adds according to where each operand is
+defined and to the code around it, so the same expressions in a differently shaped
+function can round differently in the last bit (and the stick-slip dynamics amplify
+it). The assembly pieces were therefore shaped so that each integrator compiles to the
+code it had before they were shared: a piece that was inline code is `inline=True`, a
+piece that was a call stays a called `@kernel`, SP is read where it was read, and the
+branches are where they were. tests/golden checks the result; a step-by-step
+comparison with the previous kernels finds the first differing state when it fails.
+(Numba's in-process JIT and its cached object code also differ in the last bit on a
+few energy accumulators; the golden files were written from cached kernels.)
+"""
 
 from numba import njit
 
 FASTMATH = {"nsz", "arcp", "contract", "afn", "reassoc"}
 
 
-def kernel(fn):
-    return njit(cache=True, fastmath=FASTMATH)(fn)
+def kernel(fn=None, *, inline: bool = False):
+    """`@kernel` or `@kernel(inline=True)` (see the module docstring)."""
+    if fn is None:
+        return lambda f: kernel(f, inline=inline)
+    return njit(cache=True, fastmath=FASTMATH, inline="always" if inline else "never")(fn)

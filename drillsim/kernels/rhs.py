@@ -25,46 +25,62 @@ N_EXTRA surface/bit states) and the same forces, with these differences:
 * The local implicit treatment of step.py (asperity, bit contact, torque slope, rotor)
   is not needed: everything is explicit in dy/dt, the stiff solver does the rest.
 
+The forces are those of `drillsim.kernels.assembly`, `wall_contact` and `drive_law`,
+the same calls as the fixed step makes; this module only builds dy/dt from them (and
+closes the WOB-ROP loop of the bit, which the fixed step lags instead).
+
 Energy accumulators. When y is longer than 4 n + N_EXTRA by N_E, the N_E trailing
 entries are the cumulative work terms of `drillsim.layout` (E_TOP_DRIVE ... E_MOTOR) and
 dy gets their power terms, so the solver integrates them with the state. Their sum
-balances d/dt `step.mechanical_energy` exactly in the continuous system.
+balances d/dt `sampling.mechanical_energy` exactly in the continuous system.
 """
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
-from drillsim.kernels.bit_rock import detournay_contact, linear_rop, yigit_contact
-from drillsim.kernels.boundaries import agitator_force_at, autodriller_integrates, smooth_ramp
-from drillsim.kernels.friction import G_AX, G_TAN, MODE_AX, MODE_TAN, N_FRICTION_STATES, SLIP
-from drillsim.kernels.jit import kernel
-from drillsim.kernels.mud_motor import pdm_torque
-from drillsim.kernels.normal_force import soft_string_normal_force
-from drillsim.kernels.step import (
-    A_AG,
-    A_CONTACT,
-    A_DP,
-    A_HOOKLOAD,
-    A_ROP,
-    A_TM,
-    A_TOB,
-    A_VBLK,
-    A_WOB,
-    N_AUX,
+from drillsim.kernels.assembly import (
+    autodriller_error,
+    autodriller_integrating,
+    axial_load,
+    bit_boundary,
+    bit_state,
     block_velocity,
+    detournay_forces,
+    drill_line_force,
     hookload_now,
-    record,
-    top_drive_speed,
+    motor_torque,
+    segment_springs,
+    store_aux,
+    torsional_load,
+    yigit_forces,
 )
-from drillsim.kernels.top_drive import (
-    drive_torque_ceiling,
-    induction_quill_torque,
-    soft_torque_cut,
-    speed_loop_torque,
-    vf_supply_frequency,
+from drillsim.kernels.bit_rock import linear_rop
+from drillsim.kernels.boundaries import agitator_force_at, smooth_ramp
+from drillsim.kernels.drive_law import (
+    open_loop_torque,
+    prescribed_quill_acceleration,
+    speed_loop_command,
+    speed_set_point,
+)
+from drillsim.kernels.enums import (
+    BIT_DETOURNAY,
+    BIT_OFF_BOTTOM,
+    BIT_YIGIT,
+    BLOCK_AUTODRILLER,
+    CONTROL_NONE,
+    CONTROL_SOFT_TORQUE,
+    MOTOR_NONE,
+    TD_PRESCRIBED,
+)
+from drillsim.kernels.friction import SLIP
+from drillsim.kernels.jit import kernel
+from drillsim.kernels.sampling import record
+from drillsim.kernels.top_drive import soft_torque_cut
+from drillsim.kernels.wall_contact import (
+    wall_friction_smooth,
+    wall_normal_force,
+    wall_parameters,
 )
 from drillsim.layout import (
     E_AGITATOR,
@@ -76,82 +92,44 @@ from drillsim.layout import (
     E_MOTOR,
     E_TOP_DRIVE,
     FEED_INT,
+    G_AX,
+    G_TAN,
+    MODE_AX,
+    MODE_TAN,
+    N_AUX,
     N_E,
     N_EXTRA,
+    N_FRICTION_STATES,
     N_ONODE,
     N_OUT,
     NP_AG,
-    NP_CA,
     NP_CH,
     NP_COS,
-    NP_CT,
     NP_CV,
-    NP_DAZI,
-    NP_DINC,
     NP_J,
-    NP_KA,
-    NP_KT,
     NP_M,
-    NP_MUK,
-    NP_MUS,
     NP_RC,
-    NP_SIN,
     NP_W,
-    SP_B1,
-    SP_B2,
-    SP_B3,
     SP_BIT_MODEL,
     SP_BLOCK_MODE,
     SP_C_DL,
     SP_CC,
-    SP_COUPLING,
-    SP_DT_A,
-    SP_DT_ELL,
-    SP_DT_EPS,
-    SP_DT_GAMMA,
-    SP_DT_MU,
-    SP_DT_OMEGA_S,
-    SP_DT_SIGMA,
-    SP_DT_ZETA,
-    SP_FEED_MAX,
-    SP_FLOW,
     SP_GRAV,
-    SP_HL_ZERO,
     SP_J_TD,
-    SP_K_DL,
-    SP_KC,
-    SP_KI_AD,
-    SP_KP_AD,
     SP_KR,
     SP_M_HOOK,
     SP_MOTOR,
-    SP_MUB_RB,
-    SP_NB,
-    SP_NF_AVG,
     SP_OMEGA_SET,
-    SP_PDM_DPMAX,
-    SP_PDM_ETA,
     SP_PDM_JR,
-    SP_PDM_RLEAK,
-    SP_PDM_VR,
     SP_RAMP,
-    SP_S0,
     SP_TD_CONTROL,
     SP_TD_CUT,
-    SP_TD_FBASE,
-    SP_TD_KI,
-    SP_TD_KP,
     SP_TD_MODEL,
     SP_TD_NG,
-    SP_TD_POLE_PAIRS,
-    SP_TD_SLIP_B,
     SP_TD_TAU_E,
-    SP_TD_TB,
     SP_TD_TF,
     SP_TD_TLIM,
     SP_TD_Z,
-    SP_V_B,
-    SP_WOB_SET,
     TD_INT,
     TD_TLP,
     TD_TORQUE,
@@ -164,22 +142,6 @@ from drillsim.layout import (
     X_HOOK,
     X_ROCK,
 )
-
-
-@kernel
-def smooth_ramp_rate(t, ramp_time):
-    """d/dt of `boundaries.smooth_ramp`: 6 s (1 - s) / T_ramp, s = t / T_ramp (1/s)."""
-    if ramp_time <= 0.0 or t >= ramp_time or t <= 0.0:
-        return 0.0
-    s = t / ramp_time
-    return 6.0 * s * (1.0 - s) / ramp_time
-
-
-@kernel
-def top_drive_acceleration(t, SP):
-    """d omega_td / dt of the prescribed quill speed (rad/s2)."""
-    return SP[SP_OMEGA_SET] * smooth_ramp_rate(t, SP[SP_RAMP])
-
 
 TRACK_TIME = 1.0e-4  # s: soft_torque low-pass tracking the string torque during the ramp
 
@@ -197,7 +159,8 @@ def quill_rates(t, y, b, SP, tau0, dy):
                    tau_lp)/Z_c limited to +-SP_TD_CUT W_set; T_f tau_lp' = tau_0 - tau_lp.
                    During the ramp step.py holds tau_lp = tau_0; here tau_lp follows
                    tau_0 with the lag TRACK_TIME (stiff, but BDF does not mind).
-    Keep in step with `step.top_drive_update` (the same control law, discrete there).
+    The law (Kloss torque, soft-torque cut, command and its ceiling) is `drive_law`,
+    shared with `step.top_drive_update`.
     """
     w = y[b + W_TD]
     n_g = SP[SP_TD_NG]
@@ -207,27 +170,20 @@ def quill_rates(t, y, b, SP, tau0, dy):
     dy[b + TD_INT] = 0.0
     dy[b + TD_TORQUE] = 0.0
     dy[b + TD_TLP] = 0.0
-    if control == 0.0:
+    if control == CONTROL_NONE:
         # V/f: the supply frequency puts the synchronous speed at the set quill speed
-        f_s = vf_supply_frequency(SP[SP_OMEGA_SET] * ramp, SP[SP_TD_POLE_PAIRS], n_g)
-        t_q, _slope = induction_quill_torque(w, f_s, SP[SP_TD_POLE_PAIRS], SP[SP_TD_TB],
-                                             SP[SP_TD_SLIP_B], SP[SP_TD_FBASE], n_g, t_lim)
+        t_q, _slope = open_loop_torque(w, SP[SP_OMEGA_SET] * ramp, SP, n_g, t_lim)
         dy[b + W_TD] = (t_q - tau0) / SP[SP_J_TD]
         return t_q
     ref = SP[SP_OMEGA_SET] * ramp
-    if control == 2.0:
+    if control == CONTROL_SOFT_TORQUE:
         tlp = y[b + TD_TLP]
         if t < SP[SP_RAMP]:
             dy[b + TD_TLP] = (tau0 - tlp) / TRACK_TIME
         else:
             ref -= soft_torque_cut(tau0, tlp, SP[SP_TD_Z], SP[SP_TD_CUT], SP[SP_OMEGA_SET])
             dy[b + TD_TLP] = (tau0 - tlp) / SP[SP_TD_TF]
-    error = ref - w
-    # torque ceiling as in step.top_drive_update
-    t_max = drive_torque_ceiling(ref, SP[SP_TD_POLE_PAIRS], n_g, SP[SP_TD_TB], SP[SP_TD_FBASE],
-                                 t_lim)
-    t_cmd, saturated = speed_loop_torque(error, y[b + TD_INT], SP[SP_TD_KP], SP[SP_TD_KI],
-                                         t_max)
+    error, t_cmd, saturated = speed_loop_command(ref, w, y[b + TD_INT], SP, n_g, t_lim)
     if saturated == 0.0:
         dy[b + TD_INT] = error
     t_drive = y[b + TD_TORQUE]
@@ -237,37 +193,18 @@ def quill_rates(t, y, b, SP, tau0, dy):
 
 
 @kernel
-def smooth_friction_direction(u_ax, u_tan, v_s, independent):
-    """(g_ax, g_tan) with F = mu_k N g: the smooth friction as a fraction of mu_k N.
-
-    resultant: g = tanh(|u| / v_s) u / |u| (|g| <= 1, along the sliding velocity);
-    independent: g = (tanh(u_ax / v_s), tanh(u_tan / v_s)). Smooth at u = 0, where
-    tanh(s/v_s)/s -> (1 - (s/v_s)^2 / 3) / v_s.
-    """
-    if independent:
-        return math.tanh(u_ax / v_s), math.tanh(u_tan / v_s)
-    s = math.sqrt(u_ax * u_ax + u_tan * u_tan)
-    x = s / v_s
-    if x < 1.0e-4:
-        phi = (1.0 - x * x / 3.0) / v_s
-    else:
-        phi = math.tanh(x) / s
-    return phi * u_ax, phi * u_tan
-
-
-@kernel
 def evaluate(t, y, NP, SP, dy, f, tau, aux, g):
     """dy/dt at (t, y) in place, plus what the outputs need.
 
     f, tau (n+1): spring tension / torque of each segment (index n: the bit boundary,
     f[n] = -WOB, tau[n] = TOB without a motor); aux (N_AUX): instantaneous WOB, TOB, ROP,
-    hookload, agitator force, motor dp and torque, contact, block speed (the indices of
-    `step`); g (n, 2): friction fractions (g_ax, g_tan), F = mu_k N g (0 off contact).
+    hookload, agitator force, motor dp and torque, contact, block speed (layout table
+    AUX); g (n, 2): friction fractions (g_ax, g_tan), F = mu_k N g (0 off contact).
     """
     n = NP.shape[1]
     b = 4 * n
     grav = SP[SP_GRAV]
-    motor = SP[SP_MOTOR] != 0.0
+    motor = SP[SP_MOTOR] != MOTOR_NONE
     with_energy = dy.shape[0] >= b + N_EXTRA + N_E
     e0 = b + N_EXTRA
 
@@ -277,36 +214,17 @@ def evaluate(t, y, NP, SP, dy, f, tau, aux, g):
     x_blk = y[b + X_BLOCK]
     hookload = hookload_now(y, n, SP)
     v_blk = block_velocity(t, y, n, SP, hookload)
-    prescribed = SP[SP_TD_MODEL] == 0.0
-    w_td = top_drive_speed(t, SP) if prescribed else y[b + W_TD]
+    prescribed = SP[SP_TD_MODEL] == TD_PRESCRIBED
+    w_td = speed_set_point(t, SP) if prescribed else y[b + W_TD]
 
-    # ---- spring forces f_i = k_a,i (x_i - x_{i-1}) + c_m,i (v_i - v_{i-1}),
-    #      torques tau_i = k_t,i (theta_{i-1} - theta_i) + c_tm,i (omega_{i-1} - omega_i)
-    x_up = x_hook
-    v_up = v_hook
-    th_up = y[b + TH_TD]
-    w_up = w_td
-    p_damp = 0.0
-    for i in range(n):
-        xi = y[i]
-        vi = y[n + i]
-        thi = y[2 * n + i]
-        wi = y[3 * n + i]
-        dv = vi - v_up
-        dw = w_up - wi
-        f[i] = NP[NP_KA, i] * (xi - x_up) + NP[NP_CA, i] * dv
-        tau[i] = NP[NP_KT, i] * (th_up - thi) + NP[NP_CT, i] * dw
-        p_damp += NP[NP_CA, i] * dv * dv + NP[NP_CT, i] * dw * dw
-        x_up = xi
-        v_up = vi
-        th_up = thi
-        w_up = wi
+    # ---- spring forces and torques of every segment, and the power of their dampers
+    p_damp = segment_springs(y, NP, x_hook, v_hook, y[b + TH_TD], w_td, f, tau)
 
     # ---- top drive: the prescribed quill is a known function of t; the induction
     #      quill has its own inertia, J_td w_q' = T_drive - tau_0
     if prescribed:
         t_drive = tau[0]
-        dy[b + W_TD] = top_drive_acceleration(t, SP)
+        dy[b + W_TD] = prescribed_quill_acceleration(t, SP)
         dy[b + TD_INT] = 0.0
         dy[b + TD_TORQUE] = 0.0
         dy[b + TD_TLP] = 0.0
@@ -315,51 +233,39 @@ def evaluate(t, y, NP, SP, dy, f, tau, aux, g):
 
     # ---- bit-rock interaction at the bottom node (rotor with a mud motor)
     ib = n - 1
-    x_bit = y[ib]
-    v_bit = y[n + ib]
-    if motor:
-        th_bit = y[b + TH_ROTOR]
-        w_bit = y[b + W_ROTOR]
-    else:
-        th_bit = y[2 * n + ib]
-        w_bit = y[3 * n + ib]
+    x_bit, v_bit, th_bit, w_bit = bit_state(y, n, SP)
     wob = 0.0
     tob = 0.0
     contact = 0.0
     rop = 0.0
     bit_model = SP[SP_BIT_MODEL]
-    if bit_model == 3.0:
+    if bit_model == BIT_DETOURNAY:
         # depth-of-cut law: the contact damper sees the face advancing at the ROP the law
         # gives, so WOB and ROP are solved together by fixed-point iteration (the loop
         # gain c_c dROP/dWOB is ~0.05: four passes converge to ~1e-5)
         for _ in range(4):
-            wob, tob, _slope, contact, rop = detournay_contact(
-                x_bit, v_bit, th_bit, w_bit, y[b + X_ROCK], rop, SP[SP_KC], SP[SP_CC],
-                SP[SP_DT_A], SP[SP_DT_EPS], SP[SP_DT_ZETA], SP[SP_DT_SIGMA], SP[SP_DT_ELL],
-                SP[SP_DT_MU], SP[SP_DT_GAMMA], SP[SP_DT_OMEGA_S])
-    elif bit_model != 0.0:
-        cutting = 1.0 if bit_model == 1.0 else 0.0
+            wob, tob, _slope, contact, rop = detournay_forces(SP, x_bit, v_bit, th_bit, w_bit,
+                                                              y[b + X_ROCK], rop)
+    elif bit_model != BIT_OFF_BOTTOM:
+        cutting = 1.0 if bit_model == BIT_YIGIT else 0.0
         # contact force with the rock face at rest (ROP = 0) ...
-        wob, tob, _slope, contact = yigit_contact(
-            x_bit, v_bit, th_bit, w_bit, y[b + X_ROCK], 0.0, SP[SP_KC], SP[SP_CC], SP[SP_S0],
-            SP[SP_NB], SP[SP_MUB_RB], SP[SP_B1], SP[SP_B2], SP[SP_B3], cutting)
-        if bit_model == 1.0 and wob > 0.0 and w_bit > 0.0:
+        wob, tob, _slope, contact = yigit_forces(SP, x_bit, v_bit, th_bit, w_bit, y[b + X_ROCK],
+                                                 0.0, cutting)
+        if bit_model == BIT_YIGIT and wob > 0.0 and w_bit > 0.0:
             # ... then with the face advancing at ROP = K_r WOB Omega_b (linear in WOB):
             # WOB = WOB_0 - c_c ROP  ->  WOB = WOB_0 / (1 + c_c K_r Omega_b); TOB ~ WOB
             scale = 1.0 / (1.0 + SP[SP_CC] * SP[SP_KR] * w_bit)
             wob *= scale
             tob *= scale
             rop = linear_rop(wob, w_bit, SP[SP_KR])
-    f[n] = -wob
-    tau[n] = 0.0 if motor else tob
+    bit_boundary(SP, f, tau, n, wob, tob)
 
     # ---- mud motor: J_r dw_r/dt = T_m - TOB; the housing (node n-1) gets -T_m
     t_motor = 0.0
     dp = 0.0
     if motor:
         w_house = y[3 * n + ib]
-        dp, t_motor, _dtm = pdm_torque(SP[SP_FLOW], w_bit - w_house, SP[SP_PDM_VR],
-                                       SP[SP_PDM_ETA], SP[SP_PDM_RLEAK], SP[SP_PDM_DPMAX])
+        dp, t_motor, _dtm = motor_torque(SP, w_bit - w_house)
         dy[b + TH_ROTOR] = w_bit
         dy[b + W_ROTOR] = (t_motor - tob) / SP[SP_PDM_JR]
     else:
@@ -368,9 +274,7 @@ def evaluate(t, y, NP, SP, dy, f, tau, aux, g):
 
     # ---- nodes: m a = f_{i,i+1} - f_{i-1,i} + W cos(a) - c_h v + F_ag - F_ax
     #             J w' = tau_{i-1,i} - tau_{i,i+1} - c_v w - F_tan r_c (- T_m at the housing)
-    independent = SP[SP_COUPLING] != 0.0
-    nf_avg = SP[SP_NF_AVG]
-    v_s = SP[SP_V_B]
+    wall = wall_parameters(SP)
     f_ag = agitator_force_at(t, SP)
     p_fric = 0.0
     p_grav = 0.0
@@ -378,26 +282,12 @@ def evaluate(t, y, NP, SP, dy, f, tau, aux, g):
     for i in range(n):
         vi = y[n + i]
         wi = y[3 * n + i]
-        if nf_avg != 0.0:
-            T = 0.5 * (f[i] + f[i + 1])
-        else:
-            T = f[i]
+        N = wall_normal_force(NP, wall, f, i)
         W = NP[NP_W, i]
-        N = soft_string_normal_force(T, W, NP[NP_SIN, i], NP[NP_DINC, i], NP[NP_DAZI, i])
         rc = NP[NP_RC, i]
-        fa = 0.0
-        ft = 0.0
-        g[i, 0] = 0.0
-        g[i, 1] = 0.0
-        if N > 0.0 and NP[NP_MUS, i] > 0.0:
-            ga, gt = smooth_friction_direction(vi, rc * wi, v_s, independent)
-            g[i, 0] = ga
-            g[i, 1] = gt
-            fa = NP[NP_MUK, i] * N * ga
-            ft = NP[NP_MUK, i] * N * gt
-        p_ax = (f[i + 1] - f[i] + W * NP[NP_COS, i] - NP[NP_CH, i] * vi
-                + NP[NP_AG, i] * f_ag - fa)
-        p_t = tau[i] - tau[i + 1] - NP[NP_CV, i] * wi - ft * rc
+        fa, ft = wall_friction_smooth(NP, wall, i, vi, wi, N, g)
+        p_ax = axial_load(NP, f, i, vi, f_ag) - fa
+        p_t = torsional_load(NP, tau, i, wi) - ft * rc
         if motor and i == ib:
             p_t -= t_motor
         dy[i] = vi
@@ -411,15 +301,15 @@ def evaluate(t, y, NP, SP, dy, f, tau, aux, g):
 
     # ---- hook: m_0 a_0 = -k_dl (x_0 - x_blk) - c_dl (v_0 - v_blk) + m_0 g + f_0
     m0 = SP[SP_M_HOOK]
-    f_line = SP[SP_K_DL] * (x_hook - x_blk) + SP[SP_C_DL] * (v_hook - v_blk)
+    f_line_el, f_line_d = drill_line_force(SP, x_hook, v_hook, x_blk, v_blk)
+    f_line = f_line_el + f_line_d
     dy[b + X_HOOK] = v_hook
     dy[b + V_HOOK] = (-f_line + m0 * grav + f[0]) / m0
     dy[b + TH_TD] = w_td
     dy[b + X_BLOCK] = v_blk
-    if SP[SP_BLOCK_MODE] == 2.0:
-        error = SP[SP_WOB_SET] - (SP[SP_HL_ZERO] - hookload)
-        dy[b + FEED_INT] = error if autodriller_integrates(
-            error, y[b + FEED_INT], SP[SP_KP_AD], SP[SP_KI_AD], SP[SP_FEED_MAX]) else 0.0
+    if SP[SP_BLOCK_MODE] == BLOCK_AUTODRILLER:
+        error = autodriller_error(SP, hookload)
+        dy[b + FEED_INT] = error if autodriller_integrating(y, n, SP, error) else 0.0
     else:
         dy[b + FEED_INT] = 0.0
     dy[b + X_ROCK] = rop
@@ -441,15 +331,7 @@ def evaluate(t, y, NP, SP, dy, f, tau, aux, g):
         for k in range(e0 + N_E, dy.shape[0]):
             dy[k] = 0.0
 
-    aux[A_WOB] = wob
-    aux[A_TOB] = tob
-    aux[A_ROP] = rop
-    aux[A_HOOKLOAD] = hookload
-    aux[A_AG] = f_ag
-    aux[A_DP] = dp
-    aux[A_TM] = t_motor
-    aux[A_CONTACT] = contact
-    aux[A_VBLK] = v_blk
+    store_aux(aux, wob, tob, rop, hookload, f_ag, dp, t_motor, contact, v_blk)
 
 
 @kernel
@@ -519,7 +401,7 @@ def banded_jacobian(t, z, dz0, perm, NP, SP, lband, uband, n_band, jac):
 def outputs(t, y, NP, SP, out_col, onode_col):
     """One output sample at (t, y): out_col (N_OUT,), onode_col (N_ONODE, n).
 
-    The channels are those of `step.record`, which is reused: the smooth friction is
+    The channels are those of `sampling.record`, which is reused: the smooth friction is
     passed to it as a sliding contact (mode SLIP, direction g with F = mu_k N g), so
     ON_FRICTION / ON_FRICTION_TORQUE are the smooth forces and ON_STUCK is 0; the
     quill speed is omega_td(t).
@@ -527,8 +409,8 @@ def outputs(t, y, NP, SP, out_col, onode_col):
     n = NP.shape[1]
     m = y.shape[0]
     yy = y.copy()
-    if SP[SP_TD_MODEL] == 0.0:
-        yy[4 * n + W_TD] = top_drive_speed(t, SP)
+    if SP[SP_TD_MODEL] == TD_PRESCRIBED:
+        yy[4 * n + W_TD] = speed_set_point(t, SP)
     dy = np.empty(m)
     f = np.empty(n + 1)
     tau = np.empty(n + 1)

@@ -22,31 +22,46 @@ import math
 
 import numpy as np
 
-from drillsim.kernels.bit_rock import detournay_contact, linear_rop, yigit_contact
-from drillsim.kernels.boundaries import (
-    agitator_force_at,
-    autodriller_feed,
-    autodriller_integrates,
-    smooth_ramp,
+from drillsim.kernels.assembly import (
+    autodriller_error,
+    autodriller_integrating,
+    axial_load,
+    bit_boundary,
+    bit_state,
+    block_velocity,
+    detournay_forces,
+    drill_line_force,
+    hookload_now,
+    motor_torque,
+    segment_springs,
+    store_aux,
+    torsional_load,
+    yigit_forces,
 )
-from drillsim.kernels.friction import (
-    MODE_AX,
-    MODE_TAN,
-    STICK,
-    contact_2d,
-    contact_independent,
+from drillsim.kernels.bit_rock import linear_rop
+from drillsim.kernels.boundaries import agitator_force_at, smooth_ramp
+from drillsim.kernels.drive_law import (
+    open_loop_torque,
+    speed_loop_command,
+    speed_set_point,
+)
+from drillsim.kernels.enums import (
+    BIT_DETOURNAY,
+    BIT_OFF_BOTTOM,
+    BIT_YIGIT,
+    BLOCK_AUTODRILLER,
+    CONTROL_NONE,
+    CONTROL_SOFT_TORQUE,
+    MOTOR_NONE,
+    TD_PRESCRIBED,
 )
 from drillsim.kernels.jit import kernel
-from drillsim.kernels.mud_motor import pdm_torque
-from drillsim.kernels.normal_force import soft_string_normal_force
-from drillsim.kernels.top_drive import (
-    drive_torque_ceiling,
-    induction_quill_torque,
-    soft_torque_cut,
-    speed_loop_torque,
-    vf_supply_frequency,
-)
+from drillsim.kernels.sampling import mechanical_energy, record, sample_springs
+from drillsim.kernels.top_drive import soft_torque_cut
+from drillsim.kernels.wall_contact import wall_friction_step, wall_normal_force, wall_parameters
 from drillsim.layout import (
+    A_AG,
+    A_ROP,
     E_AGITATOR,
     E_BIT,
     E_BLOCK,
@@ -62,99 +77,28 @@ from drillsim.layout import (
     NP_COS,
     NP_CT,
     NP_CV,
-    NP_DAZI,
-    NP_DINC,
-    NP_J,
-    NP_KA,
-    NP_KT,
-    NP_M,
-    NP_MUK,
-    NP_MUS,
     NP_RC,
-    NP_SIN,
     NP_W,
-    O_AG_FORCE,
-    O_BIT_OMEGA,
-    O_BIT_POS,
-    O_BLOCK_POS,
-    O_CONTACT,
-    O_HOOKLOAD,
-    O_MOTOR_DP,
-    O_MOTOR_TORQUE,
-    O_PENETRATION,
-    O_ROP,
-    O_ROTOR_REL,
-    O_SURF_TORQUE,
-    O_TD_OMEGA,
-    O_TOB,
-    O_WOB,
-    ON_ANG_VEL,
-    ON_AXIAL_FORCE,
-    ON_AXIAL_VEL,
-    ON_FRICTION,
-    ON_FRICTION_TORQUE,
-    ON_NORMAL,
-    ON_STUCK,
-    ON_TORQUE,
-    SP_B1,
-    SP_B2,
-    SP_B3,
     SP_BIT_MODEL,
     SP_BLOCK_MODE,
-    SP_BLOCK_SPEED,
-    SP_BLOCK_WEIGHT,
-    SP_C_DL,
     SP_CC,
-    SP_COUPLING,
-    SP_DELTA0,
-    SP_DT_A,
-    SP_DT_ELL,
-    SP_DT_EPS,
-    SP_DT_GAMMA,
-    SP_DT_MU,
-    SP_DT_OMEGA_S,
-    SP_DT_SIGMA,
-    SP_DT_ZETA,
-    SP_FEED_MAX,
-    SP_FLOW,
     SP_GRAV,
-    SP_HL_ZERO,
     SP_J_TD,
-    SP_K_DL,
     SP_KC,
-    SP_KI_AD,
-    SP_KP_AD,
     SP_KR,
     SP_M_HOOK,
     SP_MOTOR,
-    SP_MUB_RB,
-    SP_NB,
-    SP_NF_AVG,
     SP_OMEGA_SET,
-    SP_PDM_DPMAX,
-    SP_PDM_ETA,
     SP_PDM_JR,
-    SP_PDM_RLEAK,
-    SP_PDM_VR,
     SP_RAMP,
-    SP_S0,
     SP_TD_CONTROL,
     SP_TD_CUT,
-    SP_TD_FBASE,
-    SP_TD_KI,
-    SP_TD_KP,
     SP_TD_MODEL,
     SP_TD_NG,
-    SP_TD_POLE_PAIRS,
-    SP_TD_SLIP_B,
     SP_TD_TAU_E,
-    SP_TD_TB,
     SP_TD_TF,
     SP_TD_TLIM,
     SP_TD_Z,
-    SP_V_B,
-    SP_WOB_SET,
-    SP_ZETA_A,
     TD_INT,
     TD_TLP,
     TD_TORQUE,
@@ -168,16 +112,6 @@ from drillsim.layout import (
     X_ROCK,
 )
 
-# indices of the scratch vector `aux` (instantaneous values of the last step)
-A_WOB, A_TOB, A_ROP, A_HOOKLOAD, A_AG, A_DP, A_TM, A_CONTACT, A_VBLK = range(9)
-N_AUX = 9
-
-
-@kernel
-def top_drive_speed(t, SP):
-    """Prescribed quill speed: the set point reached by a smooth ramp (rad/s)."""
-    return SP[SP_OMEGA_SET] * smooth_ramp(t, SP[SP_RAMP])
-
 
 @kernel
 def top_drive_update(t, h, y, b, SP, tau0):
@@ -185,7 +119,7 @@ def top_drive_update(t, h, y, b, SP, tau0):
 
     J_td dw_q/dt = T_q - tau_0, with T_q from the Kloss curve (control none; its slope
     taken implicitly) or from the speed loop with a first-order torque lag (pi,
-    soft_torque). Controller states are advanced in place.
+    soft_torque). Controller states are advanced in place; the law is `drive_law`.
     """
     w = y[b + W_TD]
     j_td = SP[SP_J_TD]
@@ -193,18 +127,16 @@ def top_drive_update(t, h, y, b, SP, tau0):
     t_lim = SP[SP_TD_TLIM]
     ramp = smooth_ramp(t, SP[SP_RAMP])
     control = SP[SP_TD_CONTROL]
-    if control == 0.0:
+    if control == CONTROL_NONE:
         # V/f: the supply frequency puts the synchronous speed at the set quill speed
-        f_s = vf_supply_frequency(SP[SP_OMEGA_SET] * ramp, SP[SP_TD_POLE_PAIRS], n_g)
-        t_q, slope = induction_quill_torque(w, f_s, SP[SP_TD_POLE_PAIRS], SP[SP_TD_TB],
-                                            SP[SP_TD_SLIP_B], SP[SP_TD_FBASE], n_g, t_lim)
+        t_q, slope = open_loop_torque(w, SP[SP_OMEGA_SET] * ramp, SP, n_g, t_lim)
         # J (w' - w)/h = T_q + dT_q/dw (w' - w) - tau_0   (slope <= 0, implicit)
         w_new = w + h * (t_q - tau0) / (j_td - h * slope)
         t_drive = t_q + slope * (w_new - w)
         y[b + TD_TORQUE] = t_drive
         return w_new, t_drive
     ref = SP[SP_OMEGA_SET] * ramp
-    if control == 2.0:
+    if control == CONTROL_SOFT_TORQUE:
         # soft torque: W_ref = W_set - (tau_0 - tau_lp)/Z_c ; tau_lp' = (tau_0 - tau_lp)/T_f
         # engaged after the start-up ramp (the low-pass tracks tau_0 during it)
         if t < SP[SP_RAMP]:
@@ -212,10 +144,7 @@ def top_drive_update(t, h, y, b, SP, tau0):
         ref -= soft_torque_cut(tau0, y[b + TD_TLP], SP[SP_TD_Z], SP[SP_TD_CUT],
                                SP[SP_OMEGA_SET])
         y[b + TD_TLP] += h * (tau0 - y[b + TD_TLP]) / SP[SP_TD_TF]
-    error = ref - w
-    t_max = drive_torque_ceiling(ref, SP[SP_TD_POLE_PAIRS], n_g, SP[SP_TD_TB], SP[SP_TD_FBASE],
-                                 t_lim)
-    t_cmd, saturated = speed_loop_torque(error, y[b + TD_INT], SP[SP_TD_KP], SP[SP_TD_KI], t_max)
+    error, t_cmd, saturated = speed_loop_command(ref, w, y[b + TD_INT], SP, n_g, t_lim)
     if saturated == 0.0:
         y[b + TD_INT] += h * error  # anti-windup: integrate only when not saturated
     # tau_e dT/dt = T_cmd - T  (exact for the step)
@@ -224,27 +153,6 @@ def top_drive_update(t, h, y, b, SP, tau0):
     y[b + TD_TORQUE] = t_drive
     w_new = w + h * (t_drive - tau0) / j_td
     return w_new, t_drive
-
-
-@kernel
-def hookload_now(y, n, SP):
-    """Hookload as a rig measures it: drill-line force - hook weight + block weight (N)."""
-    b = 4 * n
-    f_line = SP[SP_K_DL] * (y[b + X_HOOK] - y[b + X_BLOCK])
-    return f_line - SP[SP_M_HOOK] * SP[SP_GRAV] + SP[SP_BLOCK_WEIGHT]
-
-
-@kernel
-def block_velocity(t, y, n, SP, hookload):
-    mode = SP[SP_BLOCK_MODE]
-    if mode == 1.0:
-        return SP[SP_BLOCK_SPEED] * smooth_ramp(t, SP[SP_RAMP])
-    if mode == 2.0:
-        # surface WOB = off-bottom hookload - hookload
-        error = SP[SP_WOB_SET] - (SP[SP_HL_ZERO] - hookload)
-        return autodriller_feed(error, y[4 * n + FEED_INT], SP[SP_KP_AD], SP[SP_KI_AD],
-                                SP[SP_FEED_MAX])
-    return 0.0
 
 
 @kernel
@@ -257,7 +165,7 @@ def step(y, fs, NP, SP, E, t, h, f, tau, v_old, w_old, aux):
     n = NP.shape[1]
     b = 4 * n
     g = SP[SP_GRAV]
-    motor = SP[SP_MOTOR] != 0.0
+    motor = SP[SP_MOTOR] != MOTOR_NONE
 
     # ---- surface boundaries at the start of the step
     x_hook = y[b + X_HOOK]
@@ -265,35 +173,21 @@ def step(y, fs, NP, SP, E, t, h, f, tau, v_old, w_old, aux):
     x_blk = y[b + X_BLOCK]
     hookload = hookload_now(y, n, SP)
     v_blk = block_velocity(t, y, n, SP, hookload)
-    prescribed = SP[SP_TD_MODEL] == 0.0
+    prescribed = SP[SP_TD_MODEL] == TD_PRESCRIBED
     if prescribed:
-        w_td = top_drive_speed(t, SP)
-        w_td_new = top_drive_speed(t + h, SP)
+        w_td = speed_set_point(t, SP)
+        w_td_new = speed_set_point(t + h, SP)
         y[b + W_TD] = w_td
     else:
         w_td = y[b + W_TD]
         w_td_new = w_td
 
-    # ---- spring forces (tension +) and torques (passed downhole) of every segment
-    # f_i = k_a,i (x_i - x_{i-1}) + c_m,i (v_i - v_{i-1})
-    # tau_i = k_t,i (theta_{i-1} - theta_i) + c_tm,i (omega_{i-1} - omega_i)
-    x_up = x_hook
-    v_up = v_hook
-    th_up = y[b + TH_TD]
-    w_up = w_td
+    # ---- spring forces (tension +) and torques (passed downhole) of every segment, and
+    #      the node velocities they were taken at
+    segment_springs(y, NP, x_hook, v_hook, y[b + TH_TD], w_td, f, tau)
     for i in range(n):
-        xi = y[i]
-        vi = y[n + i]
-        thi = y[2 * n + i]
-        wi = y[3 * n + i]
-        f[i] = NP[NP_KA, i] * (xi - x_up) + NP[NP_CA, i] * (vi - v_up)
-        tau[i] = NP[NP_KT, i] * (th_up - thi) + NP[NP_CT, i] * (w_up - wi)
-        v_old[i] = vi
-        w_old[i] = wi
-        x_up = xi
-        v_up = vi
-        th_up = thi
-        w_up = wi
+        v_old[i] = y[n + i]
+        w_old[i] = y[3 * n + i]
 
     # ---- top drive (induction): quill speed for the end of the step
     t_drive = tau[0]
@@ -302,41 +196,30 @@ def step(y, fs, NP, SP, E, t, h, f, tau, v_old, w_old, aux):
 
     # ---- bit-rock interaction at the bottom node (rotor with a mud motor)
     ib = n - 1
-    x_bit = y[ib]
-    v_bit = y[n + ib]
-    if motor:
-        th_bit = y[b + TH_ROTOR]
-        w_bit = y[b + W_ROTOR]
-    else:
-        th_bit = y[2 * n + ib]
-        w_bit = y[3 * n + ib]
+    x_bit, v_bit, th_bit, w_bit = bit_state(y, n, SP)
     wob = 0.0
     tob = 0.0
     tob_slope = 0.0
     contact = 0.0
     rop = 0.0
     bit_model = SP[SP_BIT_MODEL]
-    if bit_model == 3.0:
+    if bit_model == BIT_DETOURNAY:
         # depth-of-cut law (Detournay & Defourny 1992)
-        wob, tob, tob_slope, contact, rop = detournay_contact(
-            x_bit, v_bit, th_bit, w_bit, y[b + X_ROCK], aux[A_ROP], SP[SP_KC], SP[SP_CC],
-            SP[SP_DT_A], SP[SP_DT_EPS], SP[SP_DT_ZETA], SP[SP_DT_SIGMA], SP[SP_DT_ELL],
-            SP[SP_DT_MU], SP[SP_DT_GAMMA], SP[SP_DT_OMEGA_S])
-    elif bit_model != 0.0:
+        wob, tob, tob_slope, contact, rop = detournay_forces(SP, x_bit, v_bit, th_bit, w_bit,
+                                                             y[b + X_ROCK], aux[A_ROP])
+    elif bit_model != BIT_OFF_BOTTOM:
+        # yigit (cutting torque, ROP) or spring (the contact alone)
         x_rock = y[b + X_ROCK]
         # the rock face advances at the ROP of the previous step
         rop = aux[A_ROP]
-        wob, tob, tob_slope, contact = yigit_contact(
-            x_bit, v_bit, th_bit, w_bit, x_rock, rop, SP[SP_KC], SP[SP_CC], SP[SP_S0],
-            SP[SP_NB], SP[SP_MUB_RB], SP[SP_B1], SP[SP_B2], SP[SP_B3],
-            1.0 if bit_model == 1.0 else 0.0)
-        if bit_model == 1.0:
+        wob, tob, tob_slope, contact = yigit_forces(SP, x_bit, v_bit, th_bit, w_bit, x_rock,
+                                                    rop, 1.0 if bit_model == BIT_YIGIT else 0.0)
+        if bit_model == BIT_YIGIT:
             rop = linear_rop(wob, w_bit, SP[SP_KR])
         else:
             rop = 0.0
     # bottom boundary: the rock pushes the bit uphole with WOB
-    f[n] = -wob
-    tau[n] = 0.0 if motor else tob
+    bit_boundary(SP, f, tau, n, wob, tob)
 
     # ---- mud motor: rotor (+ bit) as its own torsional DOF on the housing (node n-1)
     t_motor = 0.0
@@ -344,8 +227,7 @@ def step(y, fs, NP, SP, E, t, h, f, tau, v_old, w_old, aux):
     if motor:
         w_house = y[3 * n + ib]
         w_rel = w_bit - w_house
-        dp, t_motor, dtm = pdm_torque(SP[SP_FLOW], w_rel, SP[SP_PDM_VR], SP[SP_PDM_ETA],
-                                      SP[SP_PDM_RLEAK], SP[SP_PDM_DPMAX])
+        dp, t_motor, dtm = motor_torque(SP, w_rel)
         # J_r dw_r/dt = T_m - TOB, local implicit in w_r (housing explicit):
         # J_r (w' - w)/h = T_m + dT_m/dw (w' - w) - TOB - S (w' - w)
         slope = tob_slope if tob_slope > 0.0 else 0.0
@@ -360,11 +242,7 @@ def step(y, fs, NP, SP, E, t, h, f, tau, v_old, w_old, aux):
         t_motor = t_eff
 
     # ---- nodes: forces, wall friction (local implicit), new velocities
-    coupling = SP[SP_COUPLING]
-    nf_avg = SP[SP_NF_AVG]
-    v_b = SP[SP_V_B]
-    delta0 = SP[SP_DELTA0]
-    zeta = SP[SP_ZETA_A]
+    wall = wall_parameters(SP)
     f_ag = agitator_force_at(t, SP)
     e_fric = 0.0
     e_grav = 0.0
@@ -374,16 +252,12 @@ def step(y, fs, NP, SP, E, t, h, f, tau, v_old, w_old, aux):
         vi = v_old[i]
         wi = w_old[i]
         # T_i = (f_{i-1,i} + f_{i,i+1}) / 2   (or the spring above alone)
-        if nf_avg != 0.0:
-            T = 0.5 * (f[i] + f[i + 1])
-        else:
-            T = f[i]
+        N = wall_normal_force(NP, wall, f, i)
         W = NP[NP_W, i]
-        N = soft_string_normal_force(T, W, NP[NP_SIN, i], NP[NP_DINC, i], NP[NP_DAZI, i])
         # m_i a_i = f_{i,i+1} - f_{i-1,i} + W_i cos(a_i) - c_h v_i + F_ag
-        p_ax = f[i + 1] - f[i] + W * NP[NP_COS, i] - NP[NP_CH, i] * vi + NP[NP_AG, i] * f_ag
+        p_ax = axial_load(NP, f, i, vi, f_ag)
         # J_i dw_i/dt = tau_{i-1,i} - tau_{i,i+1} - c_v w_i   (- T_m on the motor housing)
-        p_t = tau[i] - tau[i + 1] - NP[NP_CV, i] * wi
+        p_t = torsional_load(NP, tau, i, wi)
         kx_ax = 0.0
         cx_ax = 0.0
         cx_t = 0.0
@@ -396,18 +270,8 @@ def step(y, fs, NP, SP, E, t, h, f, tau, v_old, w_old, aux):
             if contact != 0.0:
                 kx_ax = SP[SP_KC]
                 cx_ax = SP[SP_CC]
-        m = NP[NP_M, i]
-        m_t = NP[NP_J, i] / (rc * rc)
-        if coupling == 0.0:
-            ua, ut, fa, ft = contact_2d(vi, rc * wi, p_ax, p_t / rc, m, m_t, h, N,
-                                        NP[NP_MUS, i], NP[NP_MUK, i], delta0, zeta, v_b,
-                                        kx_ax, cx_ax, 0.0, cx_t / (rc * rc), fs, i)
-        else:
-            ua, ut, fa, ft = contact_independent(vi, rc * wi, p_ax, p_t / rc, m, m_t, h, N,
-                                                 NP[NP_MUS, i], NP[NP_MUK, i], delta0, zeta,
-                                                 v_b, kx_ax, cx_ax, 0.0, cx_t / (rc * rc),
-                                                 fs, i)
-        wn = ut / rc
+        ua, wn, fa, ft = wall_friction_step(NP, wall, fs, i, vi, wi, p_ax, p_t, h, N, kx_ax,
+                                            cx_ax, cx_t)
         y[n + i] = ua
         y[3 * n + i] = wn
         va = 0.5 * (vi + ua)
@@ -429,8 +293,7 @@ def step(y, fs, NP, SP, E, t, h, f, tau, v_old, w_old, aux):
 
     # ---- hook on the drill line: m_0 a_0 = -k_dl (x_0 - x_blk) - c_dl (v_0 - v_blk) + m_0 g + f_0
     m0 = SP[SP_M_HOOK]
-    f_line_el = SP[SP_K_DL] * (x_hook - x_blk)
-    f_line_d = SP[SP_C_DL] * (v_hook - v_blk)
+    f_line_el, f_line_d = drill_line_force(SP, x_hook, v_hook, x_blk, v_blk)
     v_hook_new = v_hook + h * (-f_line_el - f_line_d + m0 * g + f[0]) / m0
     vh_avg = 0.5 * (v_hook + v_hook_new)
     e_grav += h * m0 * g * vh_avg
@@ -475,110 +338,13 @@ def step(y, fs, NP, SP, E, t, h, f, tau, v_old, w_old, aux):
         y[b + TH_TD] += h * w_td_new
     y[b + W_TD] = w_td_new
     y[b + X_BLOCK] = x_blk + h * v_blk
-    if SP[SP_BLOCK_MODE] == 2.0:
-        error = SP[SP_WOB_SET] - (SP[SP_HL_ZERO] - hookload)
-        if autodriller_integrates(error, y[b + FEED_INT], SP[SP_KP_AD], SP[SP_KI_AD],
-                                  SP[SP_FEED_MAX]):
+    if SP[SP_BLOCK_MODE] == BLOCK_AUTODRILLER:
+        error = autodriller_error(SP, hookload)
+        if autodriller_integrating(y, n, SP, error):
             y[b + FEED_INT] += h * error
     y[b + X_ROCK] += h * rop
 
-    aux[A_WOB] = wob
-    aux[A_TOB] = tob
-    aux[A_ROP] = rop
-    aux[A_HOOKLOAD] = hookload
-    aux[A_AG] = f_ag
-    aux[A_DP] = dp
-    aux[A_TM] = t_motor
-    aux[A_CONTACT] = contact
-    aux[A_VBLK] = v_blk
-
-
-@kernel
-def record(y, fs, NP, SP, f, tau, aux, out, onode, s):
-    """Store output sample s (instantaneous values at the end of the last step)."""
-    n = NP.shape[1]
-    b = 4 * n
-    motor = SP[SP_MOTOR] != 0.0
-    out[O_WOB, s] = aux[A_WOB]
-    out[O_TOB, s] = aux[A_TOB]
-    out[O_BIT_OMEGA, s] = y[b + W_ROTOR] if motor else y[4 * n - 1]
-    out[O_BIT_POS, s] = y[n - 1]
-    out[O_ROP, s] = aux[A_ROP]
-    out[O_HOOKLOAD, s] = hookload_now(y, n, SP)
-    out[O_SURF_TORQUE, s] = tau[0]
-    out[O_TD_OMEGA, s] = y[b + W_TD]
-    out[O_BLOCK_POS, s] = y[b + X_BLOCK]
-    out[O_AG_FORCE, s] = aux[A_AG]
-    out[O_MOTOR_DP, s] = aux[A_DP]
-    out[O_MOTOR_TORQUE, s] = aux[A_TM]
-    out[O_ROTOR_REL, s] = (y[b + W_ROTOR] - y[4 * n - 1]) if motor else 0.0
-    out[O_CONTACT, s] = aux[A_CONTACT]
-    out[O_PENETRATION, s] = y[n - 1] - y[b + X_ROCK]
-    nf_avg = SP[SP_NF_AVG]
-    coupling = SP[SP_COUPLING]
-    delta0 = SP[SP_DELTA0]
-    for i in range(n):
-        T = 0.5 * (f[i] + f[i + 1]) if nf_avg != 0.0 else f[i]
-        N = soft_string_normal_force(T, NP[NP_W, i], NP[NP_SIN, i], NP[NP_DINC, i],
-                                     NP[NP_DAZI, i])
-        onode[ON_AXIAL_FORCE, s, i] = 0.5 * (f[i] + f[i + 1])
-        onode[ON_TORQUE, s, i] = 0.5 * (tau[i] + tau[i + 1])
-        onode[ON_AXIAL_VEL, s, i] = y[n + i]
-        onode[ON_ANG_VEL, s, i] = y[3 * n + i]
-        onode[ON_NORMAL, s, i] = N
-        # friction on the pipe: -F; the stick force is k_a q, the slip force mu_k N g
-        k_a = NP[NP_MUS, i] * N / delta0
-        if coupling == 0.0:
-            stuck = fs[i, MODE_AX] == STICK and N > 0.0
-        else:
-            stuck = fs[i, MODE_AX] == STICK and fs[i, MODE_TAN] == STICK and N > 0.0
-        if fs[i, MODE_AX] == STICK:
-            fa = k_a * fs[i, 0]
-        else:
-            fa = NP[NP_MUK, i] * N * fs[i, 4]
-        if coupling == 0.0:
-            ftan_stick = fs[i, MODE_AX] == STICK
-        else:
-            ftan_stick = fs[i, MODE_TAN] == STICK
-        if ftan_stick:
-            ft = k_a * fs[i, 1]
-        else:
-            ft = NP[NP_MUK, i] * N * fs[i, 5]
-        onode[ON_FRICTION, s, i] = -fa
-        onode[ON_FRICTION_TORQUE, s, i] = -ft * NP[NP_RC, i]
-        onode[ON_STUCK, s, i] = 1.0 if stuck else 0.0
-
-
-@kernel
-def mechanical_energy(y, NP, SP):
-    """Kinetic + elastic energy of string, hook, rotor and drill line (J).
-
-    KE = sum m v^2/2 + J w^2/2 ;  U = sum k_a (x_i - x_{i-1})^2/2 + k_t (th_{i-1} - th_i)^2/2
-    """
-    n = NP.shape[1]
-    b = 4 * n
-    x_up = y[b + X_HOOK]
-    th_up = y[b + TH_TD]
-    e = 0.0
-    for i in range(n):
-        v = y[n + i]
-        w = y[3 * n + i]
-        dx = y[i] - x_up
-        dth = th_up - y[2 * n + i]
-        e += 0.5 * (NP[NP_M, i] * v * v + NP[NP_J, i] * w * w
-                    + NP[NP_KA, i] * dx * dx + NP[NP_KT, i] * dth * dth)
-        x_up = y[i]
-        th_up = y[2 * n + i]
-    vh = y[b + V_HOOK]
-    dl = y[b + X_HOOK] - y[b + X_BLOCK]
-    e += 0.5 * (SP[SP_M_HOOK] * vh * vh + SP[SP_K_DL] * dl * dl)
-    if SP[SP_MOTOR] != 0.0:
-        wr = y[b + W_ROTOR]
-        e += 0.5 * SP[SP_PDM_JR] * wr * wr
-    if SP[SP_TD_MODEL] != 0.0:
-        wq = y[b + W_TD]
-        e += 0.5 * SP[SP_J_TD] * wq * wq
-    return e
+    store_aux(aux, wob, tob, rop, hookload, f_ag, dp, t_motor, contact, v_blk)
 
 
 @kernel
@@ -607,7 +373,7 @@ def advance(y, fs, NP, SP, E, k0, h, n_samples, every, out, onode, aux, energy):
             k += 1
         # the agitator force at the sample time; spring forces at the sampled state
         aux[A_AG] = agitator_force_at(k * h, SP)
-        _spring_forces(y, NP, SP, f, tau, aux)
+        sample_springs(y, NP, SP, f, tau, aux)
         record(y, fs, NP, SP, f, tau, aux, out, onode, s)
         for k_e in range(E.shape[0]):
             energy[s, k_e] = E[k_e]
@@ -617,23 +383,3 @@ def advance(y, fs, NP, SP, E, k0, h, n_samples, every, out, onode, aux, energy):
                 node = i % n if i < 4 * n else -1
                 return s + 1, 1, node
     return n_samples, 0, 0
-
-
-@kernel
-def _spring_forces(y, NP, SP, f, tau, aux):
-    n = NP.shape[1]
-    b = 4 * n
-    x_up = y[b + X_HOOK]
-    v_up = y[b + V_HOOK]
-    th_up = y[b + TH_TD]
-    w_up = y[b + W_TD]
-    for i in range(n):
-        f[i] = NP[NP_KA, i] * (y[i] - x_up) + NP[NP_CA, i] * (y[n + i] - v_up)
-        tau[i] = NP[NP_KT, i] * (th_up - y[2 * n + i]) + NP[NP_CT, i] * (w_up - y[3 * n + i])
-        x_up = y[i]
-        v_up = y[n + i]
-        th_up = y[2 * n + i]
-        w_up = y[3 * n + i]
-    f[n] = -aux[A_WOB]
-    tau[n] = 0.0 if SP[SP_MOTOR] != 0.0 else aux[A_TOB]
-

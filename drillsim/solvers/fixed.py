@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from drillsim import layout as L
-from drillsim.kernels.step import N_AUX, advance
+from drillsim.kernels.step import advance
 
 
 @dataclass
@@ -30,7 +30,7 @@ class FixedStepSolver:
         self.y = model.y0.copy()
         self.fs = model.fs0.copy()
         self.E = np.zeros(L.N_E)
-        self.aux = np.zeros(N_AUX)
+        self.aux = np.zeros(L.N_AUX)
         self.samples_done = 0
 
     @property
@@ -53,7 +53,7 @@ class FixedStepSolver:
 
     def initial_sample(self) -> Chunk:
         """The state at t = 0 as sample zero (no step taken)."""
-        from drillsim.kernels.step import _spring_forces, mechanical_energy, record
+        from drillsim.kernels.sampling import mechanical_energy, record, sample_springs
 
         n = self.model.n
         out = np.zeros((L.N_OUT, 1))
@@ -61,8 +61,8 @@ class FixedStepSolver:
         f = np.zeros(n + 1)
         tau = np.zeros(n + 1)
         aux = self.aux.copy()
-        aux[0] = self.model.static_wob
-        _spring_forces(self.y, self.model.NP, self.model.SP, f, tau, aux)
+        aux[L.A_WOB] = self.model.static_wob
+        sample_springs(self.y, self.model.NP, self.model.SP, f, tau, aux)
         record(self.y, self.fs, self.model.NP, self.model.SP, f, tau, aux, out, onode, 0)
         energy = np.zeros((1, L.N_E + 1))
         energy[0, -1] = mechanical_energy(self.y, self.model.NP, self.model.SP)

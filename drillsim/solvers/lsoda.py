@@ -59,7 +59,8 @@ from scipy.integrate import ode
 
 from drillsim import layout as L
 from drillsim.kernels.rhs import banded_jacobian, outputs, rhs_permuted
-from drillsim.kernels.step import mechanical_energy, top_drive_speed
+from drillsim.kernels.drive_law import speed_set_point
+from drillsim.kernels.sampling import mechanical_energy
 from drillsim.solvers.fixed import Chunk
 
 TOP_ORDER = (L.TD_TLP, L.X_BLOCK, L.FEED_INT, L.TD_INT, L.TD_TORQUE, L.X_HOOK, L.V_HOOK,
@@ -256,7 +257,7 @@ class LsodaSolver:
         y0 = np.zeros(self.m)
         y0[:self.n_mech] = model.y0
         if self.SP[L.SP_TD_MODEL] == 0.0:
-            y0[4 * n + L.W_TD] = top_drive_speed(0.0, self.SP)
+            y0[4 * n + L.W_TD] = speed_set_point(0.0, self.SP)
         self._y_nat = np.empty(self.m)
         self._dy_nat = np.empty(self.m)
         z0 = y0[self.perm].copy()
