@@ -431,3 +431,24 @@ def outputs(t, y, NP, SP, out_col, onode_col):
     for k in range(N_ONODE):
         for i in range(n):
             onode_col[k, i] = onode[k, 0, i]
+
+
+@kernel
+def dependency_pattern(t, y, NP, SP, rel_step, nonzero):
+    """Mark the nonzeros of the finite-difference Jacobian of `rhs` at (t, y).
+
+    nonzero (m, m) bool is or-ed in place: nonzero[r, c] becomes True when perturbing y_c
+    by rel_step max(|y_c|, 1) changes dy_r/dt at all (one-sided, every column).
+    """
+    m = y.shape[0]
+    dy0 = np.empty(m)
+    dy1 = np.empty(m)
+    yp = y.copy()
+    rhs(t, y, NP, SP, dy0)
+    for c in range(m):
+        yp[c] = y[c] + rel_step * max(abs(y[c]), 1.0)
+        rhs(t, yp, NP, SP, dy1)
+        for r in range(m):
+            if dy1[r] != dy0[r]:
+                nonzero[r, c] = True
+        yp[c] = y[c]

@@ -16,25 +16,25 @@ instead the permuted state z[k] = y[perm[k]]:
          E_0 ... E_{N_E-1}]                                        energy accumulators
 
 The top states that node 0 depends on (hook, quill) sit right above it, the bit
-states right after the last node. Bandwidth of this ordering, interior node i at
-z-offset c = 9 + 4 i:
+states right after the last node, so every coupling is local in z.
+
+The band is derived, never written down: at start-up `derived_pattern` perturbs every
+state at a few generic states near the start (`probe_states`, inside and after the
+start-up ramp) and takes the union of the nonzeros of the finite-difference Jacobian
+of `rhs` (`rhs.dependency_pattern`); `band_of` gives (lband, uband) of that pattern in
+the permuted order. A new coupling in the equations (a friction law, a normal-force
+model, a controller state) is found by the same probe, without an edit here. What it
+finds today, interior node i at z-offset c = 9 + 4 i:
   * omega_i' (row c+3) depends on x_{i-1} (column c-4) through the normal force
-    N_i(T_i), T_i = (f_i + f_{i+1}) / 2 (or f_i alone), f_i = k (x_i - x_{i-1}) +
-    c (v_i - v_{i-1}) [and on v_i through the resultant friction direction]:
-    lower bandwidth 7; v_i' depends on x_{i-1}: 5.
-  * v_i' (row c+1) depends on v_{i+1} (c+5), omega_i' on omega_{i+1} (c+7): upper 4.
-  * top: omega_0' on X_HOOK (7 below, when the top segment can touch the wall), V_HOOK'
-    on v_0 (4 above), X_BLOCK' on X_HOOK (4 above, autodriller); the induction quill
-    W_TD' on omega_0 (4 above). Top-drive control pi: TD_INT' on W_TD (5 above);
-    soft_torque: TD_TLP' on tau_0, i.e. on omega_0 (12 above).
-  * bit with a mud motor and an undulating rock face (s0 > 0): v_bit' depends on
-    TH_ROTOR (c+6 for the last node): upper 5.
-so (lband, uband) = (7, 4) for the prescribed or open-loop induction top drive, (7, 5)
-with motor + undulation or a pi speed loop, (7, 12) with soft_torque; smaller when
-friction is off everywhere (a vertical string has no normal force). The band is
-computed from the structural dependency pattern of the equations
-(`structural_pattern`), not hard-coded; the tests check it against a finite-difference
-Jacobian.
+    N_i(T_i): lower bandwidth 7; v_i' on v_{i+1}, omega_i' on omega_{i+1}: upper 4;
+  * the pi speed loop (TD_INT' on W_TD) or a mud motor with an undulating rock face
+    (v_bit' on TH_ROTOR): upper 5; soft_torque (TD_TLP' on tau_0, i.e. omega_0): 12;
+so (7, 4), (7, 5) or (7, 12); (5, 4) without any wall contact (a vertical string). The
+probe costs (4 n + N_EXTRA + N_E) right-hand-side evaluations per probe state and time.
+The probes see only the dependences active at them (a contact that is closed, a loop
+that is not saturated); the states are chosen so that the start's contacts and loops
+are active. A dependence they miss would only make the Jacobian approximate (slower
+Newton convergence), never the solution wrong.
 
 The energy accumulators (N_E extra integrated states, their derivatives the power
 terms) depend on every state, so their rows lie outside any band. They feed back into
@@ -45,7 +45,7 @@ absolute tolerance (`energy_atol`, J) instead of the state atol.
 
 Jacobian: banded, by grouped finite differences inside numba (`rhs.banded_jacobian`,
 lband + uband + 2 right-hand-side evaluations, no Python overhead). With `banded=False`,
-or when a user-supplied (lband, uband) does not contain the structural band, LSODA
+or when a user-supplied (lband, uband) does not contain the derived band, LSODA
 falls back to its own dense finite-difference Jacobian (slow, O(n) evaluations).
 """
 
@@ -58,8 +58,8 @@ import numpy as np
 from scipy.integrate import ode
 
 from drillsim import layout as L
-from drillsim.kernels.rhs import banded_jacobian, outputs, rhs_permuted
 from drillsim.kernels.drive_law import speed_set_point
+from drillsim.kernels.rhs import banded_jacobian, dependency_pattern, outputs, rhs_permuted
 from drillsim.kernels.sampling import mechanical_energy
 from drillsim.solvers.fixed import Chunk
 
@@ -67,6 +67,8 @@ TOP_ORDER = (L.TD_TLP, L.X_BLOCK, L.FEED_INT, L.TD_INT, L.TD_TORQUE, L.X_HOOK, L
              L.TH_TD, L.W_TD)
 BOTTOM_ORDER = (L.X_ROCK, L.W_ROTOR, L.TH_ROTOR)
 MAX_STEPS_PER_SAMPLE = 1_000_000  # internal LSODA steps allowed between two samples
+PROBE_STATES = 3  # random states at which the Jacobian pattern is taken (per probe time)
+PROBE_STEP = 1e-6  # relative perturbation of the pattern's finite differences
 
 
 def permutation(n: int) -> np.ndarray:
@@ -82,103 +84,64 @@ def permutation(n: int) -> np.ndarray:
     return perm
 
 
-def structural_pattern(NP: np.ndarray, SP: np.ndarray) -> np.ndarray:
-    """dep[r, c] = True when dy_r/dt may depend on y_c (natural layout + energies).
-
-    Conservative where a dependence is state dependent (contact open or closed), exact
-    where a parameter removes it (no wall contact possible, no motor, bit off bottom,
-    flat rock face, block not on the autodriller).
-    """
-    n = NP.shape[1]
+def probe_states(model, SP: np.ndarray, count: int = PROBE_STATES,
+                 seed: int = 20240611) -> list[np.ndarray]:
+    """A few generic states near the start (natural layout + energies) at which the
+    dependency pattern is taken: the initial state with small random displacements and
+    twists, random velocities of a few smoothing speeds, every node and the bit turning
+    forward near the set speed, the controllers near their operating point; reproducible
+    (fixed seed). Generic means no velocity, speed error or twist is exactly zero, so no
+    dependence vanishes by symmetry, while contacts, the bit and the controllers stay in
+    the state the start puts them in."""
+    rng = np.random.default_rng(seed)
+    n = model.n
     b = 4 * n
     m = L.n_state(n) + L.N_E
-    dep = np.zeros((m, m), dtype=bool)
-    X = lambda i: i
-    V = lambda i: n + i
-    TH = lambda i: 2 * n + i
-    W = lambda i: 3 * n + i
-    motor = SP[L.SP_MOTOR] != 0.0
-    bit_model = SP[L.SP_BIT_MODEL]
-    ib = n - 1
-    th_bit = b + L.TH_ROTOR if motor else TH(ib)
-    w_bit = b + L.W_ROTOR if motor else W(ib)
-    # WOB / TOB / ROP inputs
-    bit = set()
-    if bit_model != 0.0:
-        bit = {X(ib), V(ib), b + L.X_ROCK}
-        if SP[L.SP_S0] != 0.0 and SP[L.SP_NB] != 0.0:
-            bit |= {th_bit, w_bit}
-        if bit_model == 1.0:
-            bit.add(w_bit)
-    # block velocity inputs
-    vblk = {b + L.X_HOOK, b + L.X_BLOCK, b + L.FEED_INT} if SP[L.SP_BLOCK_MODE] == 2.0 else set()
+    v_s = float(SP[L.SP_V_B])
+    w_ref = max(abs(float(SP[L.SP_OMEGA_SET])), 1.0)
+    states = []
+    for _ in range(count):
+        y = np.zeros(m)
+        y[:L.n_state(n)] = model.y0
+        y[:n] += 1e-6 * rng.standard_normal(n)
+        y[n:2 * n] = 10.0 * v_s * rng.standard_normal(n)
+        turn = rng.uniform(0.0, 2.0 * math.pi)  # a common rotation: no torque from it
+        y[2 * n:3 * n] += turn + 1e-4 * rng.standard_normal(n)
+        y[3 * n:4 * n] = w_ref * (1.0 + 0.01 * rng.standard_normal(n))
+        y[b + L.X_HOOK] += 1e-6 * rng.standard_normal()
+        y[b + L.V_HOOK] = 10.0 * v_s * rng.standard_normal()
+        y[b + L.TH_TD] += turn + 1e-4 * rng.standard_normal()
+        y[b + L.W_TD] = w_ref * (1.0 + 1e-4 * rng.standard_normal())
+        y[b + L.X_BLOCK] += 1e-6 * rng.standard_normal()
+        y[b + L.FEED_INT] = rng.standard_normal()
+        y[b + L.TH_ROTOR] += rng.uniform(0.0, 2.0 * math.pi)
+        y[b + L.W_ROTOR] += w_ref * (1.0 + 0.01 * rng.standard_normal())
+        y[b + L.TD_INT] = 1e-4 * rng.standard_normal()
+        y[b + L.TD_TORQUE] = rng.standard_normal()
+        y[b + L.TD_TLP] = rng.standard_normal()
+        y[L.n_state(n):] = rng.uniform(0.0, 1.0, L.N_E)
+        states.append(y)
+    return states
 
-    def axial_spring(i):  # f_i, i = 0..n (n: bit boundary)
-        if i == n:
-            return set(bit)
-        up = (b + L.X_HOOK, b + L.V_HOOK) if i == 0 else (X(i - 1), V(i - 1))
-        return {up[0], up[1], X(i), V(i)}
 
-    induction = SP[L.SP_TD_MODEL] != 0.0
-    control = SP[L.SP_TD_CONTROL]
+def probe_times(SP: np.ndarray) -> tuple[float, ...]:
+    """Times inside and after the start-up ramp (the soft-torque loop switches there)."""
+    ramp = float(SP[L.SP_RAMP])
+    if ramp > 0.0:
+        return (0.5 * ramp, ramp + 1.0)
+    return (0.0, 1.0)
 
-    def torsion_spring(i):  # tau_i
-        if i == n:
-            return set() if motor else set(bit)
-        if i == 0:
-            up = {b + L.TH_TD, b + L.W_TD} if induction else {b + L.TH_TD}
-        else:
-            up = {TH(i - 1), W(i - 1)}
-        return up | {TH(i), W(i)}
 
-    def put(row, cols):
-        for c in cols:
-            dep[row, c] = True
-
-    independent = SP[L.SP_COUPLING] != 0.0
-    for i in range(n):
-        put(X(i), {V(i)})
-        put(TH(i), {W(i)})
-        ax = axial_spring(i) | axial_spring(i + 1) | {V(i)}
-        tq = torsion_spring(i) | torsion_spring(i + 1) | {W(i)}
-        # N_i = 0 identically: no azimuth term and no curvature/weight term
-        no_contact = (NP[L.NP_DAZI, i] * NP[L.NP_SIN, i] == 0.0
-                      and NP[L.NP_DINC, i] == 0.0 and NP[L.NP_W, i] * NP[L.NP_SIN, i] == 0.0)
-        if NP[L.NP_MUS, i] > 0.0 and not no_contact:
-            tension = axial_spring(i)
-            if SP[L.SP_NF_AVG] != 0.0:
-                tension |= axial_spring(i + 1)
-            ax |= tension | ({V(i)} if independent else {V(i), W(i)})
-            tq |= tension | ({W(i)} if independent else {V(i), W(i)})
-        if motor and i == ib:
-            tq |= {b + L.W_ROTOR, W(ib)}
-        put(V(i), ax)
-        put(W(i), tq)
-    put(b + L.X_HOOK, {b + L.V_HOOK})
-    put(b + L.V_HOOK, {b + L.X_HOOK, b + L.V_HOOK, b + L.X_BLOCK} | vblk | axial_spring(0))
-    put(b + L.X_BLOCK, vblk)
-    if induction:
-        quill = {b + L.W_TD}
-        put(b + L.TH_TD, quill)
-        if control == 0.0:
-            put(b + L.W_TD, quill | torsion_spring(0))
-        else:
-            loop = {b + L.W_TD, b + L.TD_INT}
-            if control == 2.0:
-                loop |= {b + L.TD_TLP} | torsion_spring(0)
-                put(b + L.TD_TLP, {b + L.TD_TLP} | torsion_spring(0))
-            put(b + L.TD_INT, loop)
-            put(b + L.TD_TORQUE, loop | {b + L.TD_TORQUE})
-            put(b + L.W_TD, {b + L.TD_TORQUE} | torsion_spring(0))
-    if SP[L.SP_BLOCK_MODE] == 2.0:
-        put(b + L.FEED_INT, {b + L.X_HOOK, b + L.X_BLOCK})
-    if bit_model == 1.0:
-        put(b + L.X_ROCK, bit | {w_bit})
-    if motor:
-        put(b + L.TH_ROTOR, {b + L.W_ROTOR})
-        put(b + L.W_ROTOR, {b + L.W_ROTOR, W(ib)} | bit)
-    # energy accumulators: the power terms depend on (nearly) everything
-    dep[L.n_state(n):, :L.n_state(n)] = True
+def derived_pattern(model, NP: np.ndarray, SP: np.ndarray) -> np.ndarray:
+    """dep[r, c] = True when dy_r/dt depends on y_c (natural layout + energies): the union
+    of the nonzeros of the finite-difference Jacobian of `rhs` over `probe_states` x
+    `probe_times`. Nothing of the model's structure is written here: what the equations
+    couple, the finite differences find."""
+    m = L.n_state(model.n) + L.N_E
+    dep = np.zeros((m, m), dtype=np.bool_)
+    for t in probe_times(SP):
+        for y in probe_states(model, SP):
+            dependency_pattern(t, y, NP, SP, PROBE_STEP, dep)
     return dep
 
 
@@ -201,7 +164,7 @@ class LsodaSolver:
         smoothing_speed: v_s of the tanh friction, m/s (default: the stick band
             SP[SP_V_B], MODEL.md 3.4); larger is less stiff and less exact.
         lband, uband: override the computed Jacobian band of the permuted state; a band
-            that does not contain the structural one falls back to the dense Jacobian.
+            that does not contain the derived one falls back to the dense Jacobian.
         banded: False for LSODA's dense finite-difference Jacobian.
         energy_atol: absolute tolerance of the energy accumulators, J.
         max_step: largest internal step, s.
@@ -230,26 +193,26 @@ class LsodaSolver:
         self.n_mech = L.n_state(n)
         self.m = self.n_mech + L.N_E
         self.perm = permutation(n)
-        self.pattern = structural_pattern(self.NP, self.SP)
-        self.structural_band = band_of(self.pattern, self.perm, self.n_mech)
+        self.pattern = derived_pattern(model, self.NP, self.SP)
+        self.derived_band = band_of(self.pattern, self.perm, self.n_mech)
         self.band_note = ""
         if not banded:
             band = None
             self.band_note = "dense Jacobian requested"
         elif lband is None and uband is None:
-            band = self.structural_band
+            band = self.derived_band
         else:
-            lo = self.structural_band[0] if lband is None else lband
-            up = self.structural_band[1] if uband is None else uband
+            lo = self.derived_band[0] if lband is None else lband
+            up = self.derived_band[1] if uband is None else uband
             valid = (isinstance(lo, (int, np.integer)) and isinstance(up, (int, np.integer))
-                     and self.structural_band[0] <= lo < self.m
-                     and self.structural_band[1] <= up < self.m)
+                     and self.derived_band[0] <= lo < self.m
+                     and self.derived_band[1] <= up < self.m)
             if valid:
                 band = (int(lo), int(up))
             else:
                 band = None
                 self.band_note = (f"band (lband={lband}, uband={uband}) does not contain the "
-                                  f"structural band {self.structural_band}; dense Jacobian used")
+                                  f"derived band {self.derived_band}; dense Jacobian used")
                 warnings.warn(f"LsodaSolver: {self.band_note}", stacklevel=2)
         self.band = band
 
@@ -378,9 +341,9 @@ class LsodaSolver:
 
     def stats(self) -> dict:
         """LSODA counters: internal steps, rhs evaluations (its own + those of the numba
-        Jacobian), Jacobians; the band used and the structural band."""
+        Jacobian), Jacobians; the band used and the derived band."""
         iwork = self._stepper._integrator.iwork
         return {"steps": int(iwork[10]), "nfev": int(iwork[11]) + self.jac_fev,
                 "njev": int(iwork[12]), "method_last": "bdf" if iwork[18] == 2 else "adams",
-                "band": self.band, "structural_band": self.structural_band,
+                "band": self.band, "derived_band": self.derived_band,
                 "smoothing_speed": self.smoothing_speed}

@@ -355,3 +355,19 @@ def test_run_with_lsoda_writes_a_complete_hdf5(tmp_path):
             assert np.all(np.isfinite(f[name][:]))
         assert f["string/axial_force"].shape == (51, result.n_nodes)
         assert f["surface/torque"][-1] > 0
+
+
+def test_derived_pattern_couples_the_detournay_rock_face_to_the_bit():
+    """The rock face advances at the ROP of the law for detournay as well as yigit, so
+    X_ROCK' depends on the bit's position, speed and rotation speed (the hand-written
+    pattern of earlier versions had this for yigit only)."""
+    text = DRILLING.replace("bit_rock: {model: yigit, undulation_amplitude: 0.0005}",
+                            "bit_rock: {model: detournay}")
+    model = _model(text, TOP_DRIVES["pi"])
+    solver = LsodaSolver(model, INTERVAL)
+    n = model.n
+    b = 4 * n
+    rock_row = solver.pattern[b + L.X_ROCK]
+    assert rock_row[n - 1] and rock_row[2 * n - 1]  # bit position and velocity
+    assert rock_row[b + L.W_ROTOR]  # the bit turns with the motor rotor
+    assert not rock_row[: n - 1].any()  # and nothing above the bit node
