@@ -94,6 +94,7 @@ from drillsim.layout import (
     X_HOOK,
 )
 
+
 # ---------------------------------------------------------------- string segments
 @kernel(inline=True)
 def segment_springs(y, NP, x_top, v_top, th_top, w_top, f, tau):

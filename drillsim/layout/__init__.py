@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from drillsim.layout.tables import EXTRA_STATES, EXTRA_WORDS, TABLES, Row, Table
+from drillsim.layout.tables import EXTRA_STATES, TABLES, Table
 
 
 def _assign(table: Table, into: dict) -> None:
@@ -36,16 +36,7 @@ for _table in TABLES:
 globals().update(_constants)
 del _table
 
-EXTRA_NAMES = EXTRA_WORDS
-assert len(EXTRA_NAMES) == len(EXTRA_STATES.rows)
-
-__all__ = sorted(_constants) + ["EXTRA_NAMES", "TABLES", "Row", "Table", "n_state", "slices",
-                                "empty_state", "index_of", "rows_of"]
-
-
-def index_of(constant: str) -> int:
-    """The index a constant of the declaration stands for (KeyError if it is not one)."""
-    return _constants[constant]
+EXTRA_NAMES = tuple(row.name for row in EXTRA_STATES.rows)
 
 
 def rows_of(table: Table, prefix: str = "") -> list[tuple[str, int, str, str]]:

@@ -1,8 +1,9 @@
 """The one declaration of every index of the kernels' arrays (STYLE.md items 7 and 16).
 
 Each table is a list of rows in index order: row k of `SCALARS` is SP[k], and so on.
-A row is (constant, unit, description) or, for what the HDF5 file carries, (constant,
-unit, description, dataset). `drillsim.layout` assigns the integer constants from these
+A row is (constant, unit, description), for what the HDF5 file carries (constant,
+unit, description, dataset), for a state with a word name (constant, unit,
+description, None, name). `drillsim.layout` assigns the integer constants from these
 rows (SP_KC = its row number), the HDF5 writer takes its dataset names, units and
 descriptions from them, and the generated section of docs/glossary.md is rendered from
 them (a test keeps it in step). To add a state, parameter or channel, add its row here:
@@ -22,6 +23,7 @@ class Row:
     unit: str
     description: str
     dataset: str | None = None  # HDF5 dataset path, when the value is written
+    name: str | None = None  # the state's name in words (extra states)
 
 
 @dataclass(frozen=True)
@@ -38,25 +40,28 @@ def _table(title: str, array: str, count: str, rows: list[tuple]) -> Table:
 
 # y[4 n + k], after the node blocks x, v, theta, omega (each of length n)
 EXTRA_STATES = _table("Extra states", "y[4 n + k]", "N_EXTRA", [
-    ("X_HOOK", "m", "hook / top-drive axial position, downhole positive"),
-    ("V_HOOK", "m/s", "hook axial velocity"),
-    ("TH_TD", "rad", "top-drive (quill) rotation"),
-    ("W_TD", "rad/s", "top-drive (quill) angular velocity"),
-    ("X_BLOCK", "m", "travelling-block position set by the drawworks, downhole positive"),
-    ("X_ROCK", "m", "rock-face position in the bit's coordinate"),
-    ("FEED_INT", "N s", "autodriller integral of the surface-WOB error"),
-    ("TH_ROTOR", "rad", "mud-motor rotor (and bit) rotation"),
-    ("W_ROTOR", "rad/s", "mud-motor rotor (and bit) angular velocity"),
-    ("TD_INT", "rad", "top-drive speed-loop integral of the speed error"),
-    ("TD_TORQUE", "N m", "top-drive drive torque at the quill (lag state of pi / soft_torque)"),
-    ("TD_TLP", "N m", "low-pass of the surface torque (soft_torque)"),
+    ("X_HOOK", "m", "hook / top-drive axial position, downhole positive", None,
+     "hook_position"),
+    ("V_HOOK", "m/s", "hook axial velocity", None, "hook_velocity"),
+    ("TH_TD", "rad", "top-drive (quill) rotation", None, "top_drive_rotation"),
+    ("W_TD", "rad/s", "top-drive (quill) angular velocity", None,
+     "top_drive_angular_velocity"),
+    ("X_BLOCK", "m", "travelling-block position set by the drawworks, downhole positive",
+     None, "block_position"),
+    ("X_ROCK", "m", "rock-face position in the bit's coordinate", None,
+     "rock_face_position"),
+    ("FEED_INT", "N s", "autodriller integral of the surface-WOB error", None,
+     "autodriller_integral"),
+    ("TH_ROTOR", "rad", "mud-motor rotor (and bit) rotation", None, "rotor_rotation"),
+    ("W_ROTOR", "rad/s", "mud-motor rotor (and bit) angular velocity", None,
+     "rotor_angular_velocity"),
+    ("TD_INT", "rad", "top-drive speed-loop integral of the speed error", None,
+     "top_drive_speed_integral"),
+    ("TD_TORQUE", "N m", ("top-drive drive torque at the quill (lag state of pi / "
+                          "soft_torque)"), None, "top_drive_torque"),
+    ("TD_TLP", "N m", "low-pass of the surface torque (soft_torque)", None,
+     "surface_torque_lowpass"),
 ])
-
-# words for the extra states (in the order of EXTRA_STATES)
-EXTRA_WORDS = ("hook_position", "hook_velocity", "top_drive_rotation",
-               "top_drive_angular_velocity", "block_position", "rock_face_position",
-               "autodriller_integral", "rotor_rotation", "rotor_angular_velocity",
-               "top_drive_speed_integral", "top_drive_torque", "surface_torque_lowpass")
 
 NODE_PARAMETERS = _table("Node parameters", "NP[row, i]", "N_NP", [
     ("NP_M", "kg", "axial mass"),
@@ -95,10 +100,10 @@ SCALARS = _table("Scalar parameters", "SP[k]", "N_SP", [
     ("SP_DELTA0", "m", "asperity deflection at the static limit"),
     ("SP_ZETA_A", "1", "asperity damping ratio"),
     ("SP_COUPLING", "-", "friction coupling: COUPLING_RESULTANT, COUPLING_INDEPENDENT"),
-    ("SP_NF_AVG", "-", "tension for the normal force: NF_TENSION_AVERAGE (mean of the "
-                       "springs around the node), NF_TENSION_ABOVE (the spring above)"),
-    ("SP_BIT_MODEL", "-", "bit model: BIT_OFF_BOTTOM, BIT_YIGIT, BIT_SPRING (no cutting "
-                          "torque), BIT_DETOURNAY"),
+    ("SP_NF_AVG", "-", ("tension for the normal force: NF_TENSION_AVERAGE (mean of the "
+                        "springs around the node), NF_TENSION_ABOVE (the spring above)")),
+    ("SP_BIT_MODEL", "-", ("bit model: BIT_OFF_BOTTOM, BIT_YIGIT, BIT_SPRING (no cutting "
+                           "torque), BIT_DETOURNAY")),
     ("SP_KC", "N/m", "formation contact stiffness"),
     ("SP_CC", "N s/m", "formation contact damping"),
     ("SP_MUB_RB", "m", "yigit: mu_b0 R_b"),
@@ -125,8 +130,8 @@ SCALARS = _table("Scalar parameters", "SP[k]", "N_SP", [
     ("SP_PDM_DPMAX", "Pa", "mud motor: stall pressure"),
     ("SP_PDM_JR", "kg m2", "mud motor: rotor + bit inertia"),
     ("SP_FLOW", "m3/s", "flow rate"),
-    ("SP_TD_CONTROL", "-", "top-drive control: CONTROL_NONE (open-loop V/f), CONTROL_PI, "
-                           "CONTROL_SOFT_TORQUE"),
+    ("SP_TD_CONTROL", "-", ("top-drive control: CONTROL_NONE (open-loop V/f), CONTROL_PI, "
+                            "CONTROL_SOFT_TORQUE")),
     ("SP_TD_POLE_PAIRS", "1", "top-drive motor pole pairs"),
     ("SP_TD_FBASE", "Hz", "base (rated) supply frequency"),
     ("SP_TD_TB", "N m", "breakdown torque at the motor shaft"),
@@ -199,8 +204,8 @@ OUTPUTS = _table("Output channels", "OUT[k, sample]", "N_OUT", [
      "bit/angular_velocity"),
     ("O_BIT_POS", "m", "bit axial displacement (bit/depth is the initial MD plus its change)"),
     ("O_ROP", "m/s", "rate at which the rock face advances", "bit/rate_of_penetration"),
-    ("O_HOOKLOAD", "N", "hookload as measured: drill-line force - hook weight + "
-                        "rig.block_weight", "surface/hookload"),
+    ("O_HOOKLOAD", "N", ("hookload as measured: drill-line force - hook weight + "
+                         "rig.block_weight"), "surface/hookload"),
     ("O_SURF_TORQUE", "N m", "torque transmitted by the quill into the string",
      "surface/torque"),
     ("O_TD_OMEGA", "rad/s", "quill rotary speed", "surface/top_drive_angular_velocity"),
@@ -215,22 +220,22 @@ OUTPUTS = _table("Output channels", "OUT[k, sample]", "N_OUT", [
      "motor/rotor_relative_speed"),
     ("O_CONTACT", "1", "1 while the bit touches the rock, 0 bouncing/off bottom",
      "bit/in_contact"),
-    ("O_PENETRATION", "m", "bit position minus the mean rock face (on bottom: about WOB / "
-                           "contact stiffness)", "bit/penetration"),
+    ("O_PENETRATION", "m", ("bit position minus the mean rock face (on bottom: about WOB / "
+                            "contact stiffness)"), "bit/penetration"),
 ])
 
 # per-node channels ONODE[k, sample, i]
 NODE_OUTPUTS = _table("Along-string output channels", "ONODE[k, sample, i]", "N_ONODE", [
-    ("ON_AXIAL_FORCE", "N", "effective axial force at the node (mean of the springs around "
-                            "it), tension positive", "string/axial_force"),
+    ("ON_AXIAL_FORCE", "N", ("effective axial force at the node (mean of the springs around "
+                             "it), tension positive"), "string/axial_force"),
     ("ON_TORQUE", "N m", "torque at the node (mean of the springs around it)",
      "string/torque"),
     ("ON_AXIAL_VEL", "m/s", "axial velocity, downhole positive", "string/axial_velocity"),
     ("ON_ANG_VEL", "rad/s", "rotary speed", "string/angular_velocity"),
     ("ON_NORMAL", "N", "wall normal force on the segment (soft-string, instantaneous)",
      "string/normal_force"),
-    ("ON_FRICTION", "N", "axial component of the wall friction force on the pipe, downhole "
-                         "positive", "string/friction_force"),
+    ("ON_FRICTION", "N", ("axial component of the wall friction force on the pipe, downhole "
+                          "positive"), "string/friction_force"),
     ("ON_FRICTION_TORQUE", "N m", "wall friction torque on the pipe", "string/friction_torque"),
     ("ON_STUCK", "1", "1 where the wall contact is sticking", "string/stuck"),
 ])
