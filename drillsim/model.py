@@ -17,6 +17,16 @@ from drillsim import layout as L
 from drillsim.config.operating_point import check_operating_point
 from drillsim.config.schema import WellPlan
 from drillsim.fieldfile import read_force_table
+from drillsim.kernels.enums import (  # noqa: F401 - the dicts are importable from here
+    BIT_MODELS,
+    BLOCK_AUTODRILLER,
+    BLOCK_HOLD,
+    BLOCK_VELOCITY,
+    TD_CONTROLS,
+    TD_INDUCTION,
+    TD_MODELS,
+    TD_PRESCRIBED,
+)
 from drillsim.parameters.agitator import agitator_parameters, force_table_path, with_force_table
 from drillsim.parameters.bit_rock import bit_rock_parameters, bit_stuck_speed
 from drillsim.parameters.initial_state import initial_state
@@ -35,8 +45,6 @@ from drillsim.params import (
 from drillsim.segments import SegmentBundle
 from drillsim.trajectory import Trajectory
 
-BIT_MODELS = {"off_bottom": 0.0, "yigit": 1.0, "spring": 2.0, "detournay": 3.0}
-BLOCK_HOLD, BLOCK_VELOCITY, BLOCK_AUTODRILLER = 0.0, 1.0, 2.0
 
 REFERENCES = {
     "string": "Sarker, Rideout & Butt (2017), J. Petroleum Sci. Eng. 150:272-287",
@@ -129,8 +137,6 @@ def resolved_variants(plan: WellPlan) -> dict:
     }
 
 
-TD_MODELS = {"prescribed": 0.0, "induction": 1.0}
-TD_CONTROLS = {"none": 0.0, "pi": 1.0, "soft_torque": 2.0}
 
 
 def build_model(plan: WellPlan, trajectory: Trajectory, bundle: SegmentBundle | None = None,
@@ -146,7 +152,7 @@ def build_model(plan: WellPlan, trajectory: Trajectory, bundle: SegmentBundle | 
     on_bottom = op.mode in ("drilling", "sliding")
     bit_model = plan.bit_rock.model if on_bottom else "off_bottom"
     # sliding: the top drive is locked (prescribed zero speed)
-    td_model = 0.0 if sliding else TD_MODELS[plan.top_drive.model]
+    td_model = TD_PRESCRIBED if sliding else TD_MODELS[plan.top_drive.model]
 
     NP = node_parameters(plan, bundle)
     SP = np.zeros(L.N_SP)
@@ -163,7 +169,7 @@ def build_model(plan: WellPlan, trajectory: Trajectory, bundle: SegmentBundle | 
     motor = mud_motor_parameters(plan, SP)
 
     check_operating_point(plan, bundle, SP, on_bottom, motor,
-                          induction=td_model == TD_MODELS["induction"])
+                          induction=td_model == TD_INDUCTION)
 
     start = initial_state(plan, bundle, SP, on_bottom, motor)
     # the WOB meter's zero: the hookload with the string hanging free

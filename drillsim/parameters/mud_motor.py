@@ -10,6 +10,7 @@ import math
 import numpy as np
 
 from drillsim import layout as L
+from drillsim.kernels.enums import MOTOR_PDM
 from drillsim.config.schema import WellPlan
 
 
@@ -20,7 +21,7 @@ def mud_motor_parameters(plan: WellPlan, SP: np.ndarray) -> bool:
     for component in plan.string:
         if component.type == "mud_motor":
             motor = True
-            SP[L.SP_MOTOR] = 1.0
+            SP[L.SP_MOTOR] = MOTOR_PDM
             SP[L.SP_PDM_VR] = component.displacement_per_rev
             SP[L.SP_PDM_ETA] = component.efficiency
             SP[L.SP_PDM_RLEAK] = component.leakage_resistance

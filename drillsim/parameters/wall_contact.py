@@ -12,6 +12,7 @@ import numpy as np
 from drillsim import layout as L
 from drillsim.config.schema import WellPlan
 from drillsim.errors import ConfigError, Problem
+from drillsim.kernels.enums import COUPLINGS, NF_TENSIONS
 from drillsim.segments import SegmentBundle
 
 
@@ -26,8 +27,8 @@ def wall_contact_parameters(plan: WellPlan, bundle: SegmentBundle, NP: np.ndarra
     SP[L.SP_V_B] = sim.stick_band
     SP[L.SP_DELTA0] = sim.asperity_deflection
     SP[L.SP_ZETA_A] = sim.asperity_damping_ratio
-    SP[L.SP_COUPLING] = 0.0 if sim.friction_coupling == "resultant" else 1.0
-    SP[L.SP_NF_AVG] = 1.0 if sim.normal_force_tension == "average" else 0.0
+    SP[L.SP_COUPLING] = COUPLINGS[sim.friction_coupling]
+    SP[L.SP_NF_AVG] = NF_TENSIONS[sim.normal_force_tension]
     refuse_unwired_laws(plan)
 
 
