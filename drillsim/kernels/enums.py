@@ -33,6 +33,10 @@ COUPLING_INDEPENDENT = 1.0  # axial and tangential 1-D elements, each with mu N
 NF_TENSION_ABOVE = 0.0  # the spring above the node
 NF_TENSION_AVERAGE = 1.0  # the mean of the springs above and below
 
+# SP_NF_MODEL (wall normal force)
+NF_SOFT_STRING = 0.0  # soft-string: tension x curvature and the buoyed weight
+NF_WEIGHT_ONLY = 1.0  # the buoyed weight's normal component alone (several published models)
+
 # SP_BLOCK_MODE (drawworks)
 BLOCK_HOLD = 0.0
 BLOCK_VELOCITY = 1.0  # constant velocity SP_BLOCK_SPEED after the ramp
@@ -49,3 +53,4 @@ TD_MODELS = {"prescribed": TD_PRESCRIBED, "induction": TD_INDUCTION}
 TD_CONTROLS = {"none": CONTROL_NONE, "pi": CONTROL_PI, "soft_torque": CONTROL_SOFT_TORQUE}
 COUPLINGS = {"resultant": COUPLING_RESULTANT, "independent": COUPLING_INDEPENDENT}
 NF_TENSIONS = {"above": NF_TENSION_ABOVE, "average": NF_TENSION_AVERAGE}
+NF_MODELS = {"soft_string": NF_SOFT_STRING, "weight_only": NF_WEIGHT_ONLY}

@@ -197,13 +197,14 @@ def contact_2d(u_ax, u_tan, P_ax, P_tan, m_ax, m_tan, h, N, mu_s, mu_k, delta0, 
 
 
 @kernel
-def contact_independent(u_ax, u_tan, P_ax, P_tan, m_ax, m_tan, h, N, mu_s, mu_k, delta0, zeta,
-                        v_b, kx_ax, cx_ax, kx_tan, cx_tan, fs, j):
-    """Two independent 1-D elements, each with the full mu N (MODEL.md 1.3 alternative)."""
-    ua, Fa = contact_1d(u_ax, P_ax, m_ax, h, N, mu_s, mu_k, delta0, zeta, v_b, kx_ax, cx_ax,
+def contact_independent(u_ax, u_tan, P_ax, P_tan, m_ax, m_tan, h, N, mu_s, mu_k_ax, mu_k_tan,
+                        delta0, zeta, v_b, kx_ax, cx_ax, kx_tan, cx_tan, fs, j):
+    """Two independent 1-D elements, each with the full mu N (MODEL.md 1.3 alternative);
+    mu_k_ax, mu_k_tan: the sliding coefficient of each (mu_k; or Stribeck's mu(|u|))."""
+    ua, Fa = contact_1d(u_ax, P_ax, m_ax, h, N, mu_s, mu_k_ax, delta0, zeta, v_b, kx_ax, cx_ax,
                         fs, j, Q_AX, MODE_AX, ARMED_AX, G_AX)
-    ut, Ft = contact_1d(u_tan, P_tan, m_tan, h, N, mu_s, mu_k, delta0, zeta, v_b, kx_tan, cx_tan,
-                        fs, j, Q_TAN, MODE_TAN, ARMED_TAN, G_TAN)
+    ut, Ft = contact_1d(u_tan, P_tan, m_tan, h, N, mu_s, mu_k_tan, delta0, zeta, v_b, kx_tan,
+                        cx_tan, fs, j, Q_TAN, MODE_TAN, ARMED_TAN, G_TAN)
     return ua, ut, Fa, Ft
 
 

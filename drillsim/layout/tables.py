@@ -76,6 +76,11 @@ NODE_PARAMETERS = _table("Node parameters", "NP[row, i]", "N_NP", [
     ("NP_CH", "N s/m", "axial hydrodynamic damping to the hole"),
     ("NP_CV", "N m s/rad", "torsional viscous damping"),
     ("NP_AG", "-", "1 at the agitator node, else 0"),
+    ("NP_LAW", "-", "wall-friction law: FRICTION_LAW_ELEMENT, FRICTION_LAW_STRIBECK, "
+                    "FRICTION_LAW_THRESHOLD"),
+    ("NP_LAW_SPEED", "m/s", "the law's speed: stribeck_speed, or threshold_speed (0 for "
+                            "the element)"),
+    ("NP_LAW_EXP", "1", "stribeck: the exponent delta of the Stribeck curve"),
 ])
 
 # SP[k]; a force table of m points follows the scalars: SP[N_SP : N_SP+m] times (s),
@@ -148,6 +153,8 @@ SCALARS = _table("Scalar parameters", "SP[k]", "N_SP", [
     ("SP_DT_MU", "1", "detournay: contact friction coefficient"),
     ("SP_DT_GAMMA", "1", "detournay: bit geometry factor"),
     ("SP_DT_OMEGA_S", "rad/s", "detournay: sign regularisation speed"),
+    ("SP_NF_MODEL", "-", "normal-force model: NF_SOFT_STRING (tension and curvature), "
+                         "NF_WEIGHT_ONLY (the buoyed weight's normal component alone)"),
 ])
 
 # instantaneous values of the last step (fixed step) or evaluation (rhs)
@@ -173,6 +180,8 @@ FRICTION_STATES = _table("Friction states", "fs[j, k]", "N_FRICTION_STATES", [
     ("G_TAN", "1", "last slip direction, tangential component (resultant) or sign"),
     ("MODE_TAN", "-", "STICK / SLIP of the tangential element (independent coupling only)"),
     ("ARMED_TAN", "-", "armed flag of the tangential element (independent coupling only)"),
+    ("F_AX", "N", "stribeck, threshold: axial friction force of the last step"),
+    ("F_TAN", "N", "stribeck, threshold: tangential friction force of the last step"),
 ])
 
 # cumulative work terms, integrated in the kernels

@@ -251,7 +251,8 @@ def driven_rotating_slide(coupling, delta0, h, T, t_avg, m, J, r_c, v_d, Omega, 
                                         fs, 0)
         else:
             ua, ut, Fa, Ft = contact_independent(v, r_c * w, P_ax, P_tan, m, m_tan, h, N,
-                                                 mu_s, mu_k, delta0, zeta, v_b, kx_ax, cx_ax,
+                                                 mu_s, mu_k, mu_k, delta0, zeta, v_b, kx_ax,
+                                                 cx_ax,
                                                  kx_tan, cx_tan, fs, 0)
         v = ua
         w = ut / r_c
