@@ -74,6 +74,7 @@ from drillsim.kernels.enums import (
     TD_PRESCRIBED,
 )
 from drillsim.kernels.friction import SLIP
+from drillsim.kernels.friction_laws import FRICTION_LAW_ELEMENT
 from drillsim.kernels.jit import kernel
 from drillsim.kernels.sampling import record
 from drillsim.kernels.top_drive import soft_torque_cut
@@ -91,12 +92,16 @@ from drillsim.layout import (
     E_GRAVITY,
     E_MOTOR,
     E_TOP_DRIVE,
+    F_AX,
+    F_TAN,
     FEED_INT,
     G_AX,
     G_TAN,
     MODE_AX,
     MODE_TAN,
     N_AUX,
+    NP_MUK,
+    NP_LAW,
     N_E,
     N_EXTRA,
     N_FRICTION_STATES,
@@ -418,11 +423,17 @@ def outputs(t, y, NP, SP, out_col, onode_col):
     g = np.empty((n, 2))
     evaluate(t, yy, NP, SP, dy, f, tau, aux, g)
     fs = np.zeros((n, N_FRICTION_STATES))
+    wall = wall_parameters(SP)
     for i in range(n):
         fs[i, MODE_AX] = SLIP
         fs[i, MODE_TAN] = SLIP
         fs[i, G_AX] = g[i, 0]
         fs[i, G_TAN] = g[i, 1]
+        if NP[NP_LAW, i] != FRICTION_LAW_ELEMENT:
+            # the laws' output reads the force itself: F = mu_k N g
+            N = wall_normal_force(NP, wall, f, i)
+            fs[i, F_AX] = NP[NP_MUK, i] * N * g[i, 0]
+            fs[i, F_TAN] = NP[NP_MUK, i] * N * g[i, 1]
     out = np.empty((N_OUT, 1))
     onode = np.empty((N_ONODE, 1, n))
     record(yy, fs, NP, SP, f, tau, aux, out, onode, 0)

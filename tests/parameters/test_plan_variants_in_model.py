@@ -1,6 +1,6 @@
 """Issue 11 items 1-4, the model side: the friction law and the material of each
-component reach the segment bundle; the normal-force model reaches the Model; laws the
-kernels do not run yet are refused (exit 2) instead of running the old physics."""
+component reach the segment bundle and the kernel rows; the normal-force model reaches
+the Model; a plan with each law runs."""
 
 from __future__ import annotations
 
@@ -180,42 +180,43 @@ def test_model_carries_the_normal_force_model_and_the_new_resolved_parameters():
     assert materials[1]["density"] == 8000.0 and materials[0]["density"] == 7850.0
 
 
-UNWIRED = [
-    (OPEN_STRIBECK, "wellbore.1.friction.law", "stribeck friction law"),
-    (OPEN_THRESHOLD, "wellbore.1.friction.law", "threshold friction law"),
-    (["simulation.normal_force_model=weight_only"], "simulation.normal_force_model",
-     "weight_only normal-force model"),
-]
+def test_the_laws_reach_the_kernel_rows():
+    """NP_LAW / NP_LAW_SPEED / NP_LAW_EXP per node and SP_NF_MODEL, from the plan."""
+    from drillsim import layout as L
+    from drillsim.kernels.enums import NF_SOFT_STRING, NF_WEIGHT_ONLY
+
+    for overrides, code, speed, exponent in (
+            (OPEN_STRIBECK, FRICTION_LAW_STRIBECK, 0.02, 1.5),
+            (OPEN_THRESHOLD, FRICTION_LAW_THRESHOLD, None, 0.0)):
+        loaded, bundle, trajectory = _bundle(HORIZONTAL, overrides)
+        model = build_model(loaded.plan, trajectory, bundle, base_dir=loaded.base_dir)
+        open_hole = bundle.md_bottom > 1100.0 + 1e-9
+        assert np.all(model.NP[L.NP_LAW][open_hole] == code)
+        assert np.all(model.NP[L.NP_LAW][~open_hole] == FRICTION_LAW_ELEMENT)
+        expected_speed = speed if speed is not None else bundle.threshold_speed[open_hole][0]
+        assert expected_speed > 0
+        assert np.all(model.NP[L.NP_LAW_SPEED][open_hole] == expected_speed)
+        assert np.all(model.NP[L.NP_LAW_SPEED][~open_hole] == 0.0)
+        assert np.all(model.NP[L.NP_LAW_EXP][open_hole] == exponent)
+        assert model.SP[L.SP_NF_MODEL] == NF_SOFT_STRING
+    loaded, bundle, trajectory = _bundle(HORIZONTAL, ["simulation.normal_force_model=weight_only"])
+    model = build_model(loaded.plan, trajectory, bundle, base_dir=loaded.base_dir)
+    assert model.SP[L.SP_NF_MODEL] == NF_WEIGHT_ONLY
 
 
-@pytest.mark.parametrize("overrides, path, what", UNWIRED, ids=["stribeck", "threshold",
-                                                                "weight_only"])
-def test_a_law_the_kernels_do_not_run_yet_is_refused(overrides, path, what):
-    loaded, bundle, trajectory = _bundle(VERTICAL, overrides)
-    with pytest.raises(ConfigError) as info:
-        build_model(loaded.plan, trajectory, bundle, base_dir=loaded.base_dir)
-    assert info.value.exit_code == 2
-    (problem,) = info.value.problems
-    assert problem.path == path
-    assert what in problem.message and "not implemented yet" in problem.message
-
-
-@pytest.mark.parametrize("command", ["validate", "run"])
-def test_cli_refuses_an_unwired_law_with_its_line(command, tmp_path):
+@pytest.mark.parametrize("law", ["stribeck, stribeck_speed: 0.01", "threshold"])
+def test_cli_runs_a_plan_with_a_law(law, tmp_path):
     text = HORIZONTAL.read_text(encoding="utf-8").replace(
         "friction: {static: 0.30, kinetic: 0.25}",
-        "friction: {static: 0.30, kinetic: 0.25, law: threshold}")
-    assert "law: threshold" in text
+        f"friction: {{static: 0.30, kinetic: 0.25, law: {law}}}")
+    assert f"law: {law}" in text
     plan = tmp_path / "plan.yaml"
     plan.write_text(text, encoding="utf-8")
     out = tmp_path / "out.h5"
-    args = [command, plan] + (["-o", out, "--duration", "0.5", "--quiet"]
-                              if command == "run" else [])
-    result = invoke_cli(args, code=2)
-    line = next(i for i, s in enumerate(text.splitlines(), 1) if "law: threshold" in s)
-    assert f"wellbore.1.friction.law (line {line})" in result.stderr
-    assert "not implemented yet" in result.stderr
-    assert not out.exists()
+    invoke_cli(["run", plan, "-o", out, "--duration", "0.5", "--quiet"])
+    with h5py.File(out, "r") as f:
+        assert f.attrs["complete"]
+        assert np.all(np.isfinite(f["string/friction_force"][()]))
 
 
 def test_run_with_a_material_override_records_it(tmp_path):
