@@ -106,9 +106,14 @@ from drillsim.layout import (
     NP_CH,
     NP_COS,
     NP_CV,
+    NP_DAZI,
+    NP_DINC,
     NP_J,
     NP_M,
+    NP_MUK,
+    NP_MUS,
     NP_RC,
+    NP_SIN,
     NP_W,
     SP_BIT_MODEL,
     SP_BLOCK_MODE,
@@ -282,10 +287,14 @@ def evaluate(t, y, NP, SP, dy, f, tau, aux, g):
     for i in range(n):
         vi = y[n + i]
         wi = y[3 * n + i]
-        N = wall_normal_force(NP, wall, f, i)
         W = NP[NP_W, i]
+        N = wall_normal_force(wall, f[i], f[i + 1], W, NP[NP_SIN, i], NP[NP_DINC, i],
+                              NP[NP_DAZI, i])
         rc = NP[NP_RC, i]
-        fa, ft = wall_friction_smooth(NP, wall, i, vi, wi, N, g)
+        fa, ft, ga, gt = wall_friction_smooth(wall, vi, wi, N, rc, NP[NP_MUS, i],
+                                              NP[NP_MUK, i])
+        g[i, 0] = ga
+        g[i, 1] = gt
         p_ax = axial_load(NP, f, i, vi, f_ag) - fa
         p_t = torsional_load(NP, tau, i, wi) - ft * rc
         if motor and i == ib:

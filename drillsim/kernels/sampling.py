@@ -25,11 +25,15 @@ from drillsim.layout import (
     A_TM,
     A_TOB,
     A_WOB,
+    NP_DAZI,
+    NP_DINC,
     NP_J,
     NP_KA,
     NP_KT,
     NP_M,
     NP_RC,
+    NP_SIN,
+    NP_W,
     O_AG_FORCE,
     O_BIT_OMEGA,
     O_BIT_POS,
@@ -92,7 +96,8 @@ def record(y, fs, NP, SP, f, tau, aux, out, onode, s):
     out[O_PENETRATION, s] = y[n - 1] - y[b + X_ROCK]
     wall = wall_parameters(SP)
     for i in range(n):
-        N = wall_normal_force(NP, wall, f, i)
+        N = wall_normal_force(wall, f[i], f[i + 1], NP[NP_W, i], NP[NP_SIN, i], NP[NP_DINC, i],
+                              NP[NP_DAZI, i])
         onode[ON_AXIAL_FORCE, s, i] = 0.5 * (f[i] + f[i + 1])
         onode[ON_TORQUE, s, i] = 0.5 * (tau[i] + tau[i + 1])
         onode[ON_AXIAL_VEL, s, i] = y[n + i]

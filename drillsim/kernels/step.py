@@ -52,13 +52,15 @@ from drillsim.kernels.enums import (
     BLOCK_AUTODRILLER,
     CONTROL_NONE,
     CONTROL_SOFT_TORQUE,
+    COUPLING_RESULTANT,
     MOTOR_NONE,
     TD_PRESCRIBED,
 )
+from drillsim.kernels.friction import contact_2d, contact_independent
 from drillsim.kernels.jit import kernel
 from drillsim.kernels.sampling import mechanical_energy, record, sample_springs
 from drillsim.kernels.top_drive import soft_torque_cut
-from drillsim.kernels.wall_contact import wall_friction_step, wall_normal_force, wall_parameters
+from drillsim.kernels.wall_contact import wall_normal_force, wall_parameters
 from drillsim.layout import (
     A_AG,
     A_ROP,
@@ -77,7 +79,14 @@ from drillsim.layout import (
     NP_COS,
     NP_CT,
     NP_CV,
+    NP_DAZI,
+    NP_DINC,
+    NP_J,
+    NP_M,
+    NP_MUK,
+    NP_MUS,
     NP_RC,
+    NP_SIN,
     NP_W,
     SP_BIT_MODEL,
     SP_BLOCK_MODE,
@@ -243,6 +252,7 @@ def step(y, fs, NP, SP, E, t, h, f, tau, v_old, w_old, aux):
 
     # ---- nodes: forces, wall friction (local implicit), new velocities
     wall = wall_parameters(SP)
+    coupling, _nf_avg, v_b, delta0, zeta = wall
     f_ag = agitator_force_at(t, SP)
     e_fric = 0.0
     e_grav = 0.0
@@ -252,8 +262,9 @@ def step(y, fs, NP, SP, E, t, h, f, tau, v_old, w_old, aux):
         vi = v_old[i]
         wi = w_old[i]
         # T_i = (f_{i-1,i} + f_{i,i+1}) / 2   (or the spring above alone)
-        N = wall_normal_force(NP, wall, f, i)
         W = NP[NP_W, i]
+        N = wall_normal_force(wall, f[i], f[i + 1], W, NP[NP_SIN, i], NP[NP_DINC, i],
+                              NP[NP_DAZI, i])
         # m_i a_i = f_{i,i+1} - f_{i-1,i} + W_i cos(a_i) - c_h v_i + F_ag
         p_ax = axial_load(NP, f, i, vi, f_ag)
         # J_i dw_i/dt = tau_{i-1,i} - tau_{i,i+1} - c_v w_i   (- T_m on the motor housing)
@@ -270,8 +281,20 @@ def step(y, fs, NP, SP, E, t, h, f, tau, v_old, w_old, aux):
             if contact != 0.0:
                 kx_ax = SP[SP_KC]
                 cx_ax = SP[SP_CC]
-        ua, wn, fa, ft = wall_friction_step(NP, wall, fs, i, vi, wi, p_ax, p_t, h, N, kx_ax,
-                                            cx_ax, cx_t)
+        # the wall friction element over the step: u = r_c omega and P = torque / r_c in
+        # the tangential direction, m_tan = J / r_c^2 (the one friction call of the step)
+        m = NP[NP_M, i]
+        m_t = NP[NP_J, i] / (rc * rc)
+        if coupling == COUPLING_RESULTANT:
+            ua, ut, fa, ft = contact_2d(vi, rc * wi, p_ax, p_t / rc, m, m_t, h, N,
+                                        NP[NP_MUS, i], NP[NP_MUK, i], delta0, zeta, v_b,
+                                        kx_ax, cx_ax, 0.0, cx_t / (rc * rc), fs, i)
+        else:
+            ua, ut, fa, ft = contact_independent(vi, rc * wi, p_ax, p_t / rc, m, m_t, h, N,
+                                                 NP[NP_MUS, i], NP[NP_MUK, i], delta0, zeta,
+                                                 v_b, kx_ax, cx_ax, 0.0, cx_t / (rc * rc),
+                                                 fs, i)
+        wn = ut / rc
         y[n + i] = ua
         y[3 * n + i] = wn
         va = 0.5 * (vi + ua)

@@ -1,32 +1,27 @@
-"""The wall contact of a node, the one place each integrator evaluates it (MODEL.md 1, 2).
+"""The wall contact of a node: where each path evaluates the normal force and the friction.
 
-`wall_parameters` reads the plan's choices from SP once per step (before the node loop,
-where the integrators always read them); then, per node, each a switch on those choices
-(NP for per-node data):
+`wall_parameters` reads the plan's wall-contact choices from SP once per step, before
+the node loop (where the integrators always read them). Per node:
 
-* `wall_normal_force`: N_i from the segment forces (today the soft-string model with the
-  tension chosen by SP_NF_AVG). The fixed step, the smooth right-hand side and the
-  outputs all call it, so a new normal-force model (e.g. weight only, or a buckling
-  contact force added to N) is added here once.
-* `wall_friction_step`: one local implicit step of the stick-slip element at node i
-  (fixed step; `friction.contact_2d` or `friction.contact_independent` by SP_COUPLING).
-* `wall_friction_smooth`: the tanh-regularised kinetic friction of the LSODA path.
-* `wall_friction_output`: the friction force and stuck flag that the element's state
-  carries, for the output channels.
+* `wall_normal_force`: N_i from the segment tensions above and below the node, today
+  the soft-string model with the tension chosen by SP_NF_AVG. The fixed step, the smooth
+  right-hand side and the outputs all call it: a new normal-force model (weight only,
+  a buckling contact force added to N) is added here once.
+* the friction of the fixed step is the element of `drillsim.kernels.friction`
+  (`contact_2d` / `contact_independent` by SP_COUPLING), called at one place in
+  `step.step`; `wall_friction_smooth` is the tanh law of the LSODA path;
+  `wall_friction_output` the friction force and stuck flag an element's state carries,
+  for the output channels. A per-node friction law (a law code and its parameters in
+  new NP rows) would switch inside these and inside the element.
 
-A per-node friction law (a law code and its parameters as new NP rows) would be one
-more switch inside the friction calls, the same in both paths.
+The per-node pieces take numbers, not arrays: numba splices an inline piece into the
+node loop, and an array argument would cost a reference-count update per node and
+call (about a third of the step's time for the friction call, measured).
 """
-
 from __future__ import annotations
 
 from drillsim.kernels.enums import COUPLING_RESULTANT, NF_TENSION_ABOVE
-from drillsim.kernels.friction import (
-    STICK,
-    contact_2d,
-    contact_independent,
-    smooth_friction_direction,
-)
+from drillsim.kernels.friction import STICK, smooth_friction_direction
 from drillsim.kernels.jit import kernel
 from drillsim.kernels.normal_force import soft_string_normal_force
 from drillsim.layout import (
@@ -34,15 +29,8 @@ from drillsim.layout import (
     G_TAN,
     MODE_AX,
     MODE_TAN,
-    NP_DAZI,
-    NP_DINC,
-    NP_J,
-    NP_M,
     NP_MUK,
     NP_MUS,
-    NP_RC,
-    NP_SIN,
-    NP_W,
     Q_AX,
     Q_TAN,
     SP_COUPLING,
@@ -62,61 +50,33 @@ def wall_parameters(SP):
 
 
 @kernel(inline=True)
-def wall_normal_force(NP, wall, f, i):
-    """Wall normal force on node i (N) from the segment tensions f (N)."""
+def wall_normal_force(wall, f_above, f_below, W, sin_inc, dinc, dazi):
+    """Wall normal force on a node (N) from the tensions of the springs above and below
+    it (N, tension +), its buoyed weight W (N), the sine of its mean inclination and the
+    inclination and azimuth changes across it (rad)."""
     if wall[1] != NF_TENSION_ABOVE:
         # T_i = (f_{i-1,i} + f_{i,i+1}) / 2
-        T = 0.5 * (f[i] + f[i + 1])
+        T = 0.5 * (f_above + f_below)
     else:
         # T_i = f_{i-1,i}, the spring above
-        T = f[i]
-    return soft_string_normal_force(T, NP[NP_W, i], NP[NP_SIN, i], NP[NP_DINC, i],
-                                    NP[NP_DAZI, i])
+        T = f_above
+    return soft_string_normal_force(T, W, sin_inc, dinc, dazi)
 
 
 @kernel(inline=True)
-def wall_friction_step(NP, wall, fs, i, v, w, p_ax, p_t, h, N, kx_ax, cx_ax, cx_t):
-    """The friction element of node i over one step, with the node's new velocities.
-
-    v (m/s), w (rad/s): node velocities at the start of the step; p_ax (N), p_t (N m):
-    every other force and torque on the node (explicit); N: normal force (N); kx_ax,
-    cx_ax, cx_t: further local implicit axial spring / damper (N/m, N s/m) and torsional
-    damper (N m s/rad) whose explicit part is already in p_ax / p_t (the bit contact).
-    The tangential direction is taken at the contact radius: u = r_c omega, P = p_t / r_c,
-    m_tan = J / r_c^2. Returns (v', omega', F_ax (N), F_tan (N)); the force on the pipe
-    is -F, its torque -F_tan r_c.
-    """
-    coupling, _nf, v_b, delta0, zeta = wall
-    rc = NP[NP_RC, i]
-    m = NP[NP_M, i]
-    m_t = NP[NP_J, i] / (rc * rc)
-    if coupling == COUPLING_RESULTANT:
-        ua, ut, fa, ft = contact_2d(v, rc * w, p_ax, p_t / rc, m, m_t, h, N, NP[NP_MUS, i],
-                                    NP[NP_MUK, i], delta0, zeta, v_b, kx_ax, cx_ax, 0.0,
-                                    cx_t / (rc * rc), fs, i)
-    else:
-        ua, ut, fa, ft = contact_independent(v, rc * w, p_ax, p_t / rc, m, m_t, h, N,
-                                             NP[NP_MUS, i], NP[NP_MUK, i], delta0, zeta,
-                                             v_b, kx_ax, cx_ax, 0.0, cx_t / (rc * rc), fs, i)
-    return ua, ut / rc, fa, ft
-
-
-@kernel(inline=True)
-def wall_friction_smooth(NP, wall, i, v, w, N, g):
-    """Smooth kinetic friction of node i (LSODA path): (F_ax, F_tan) (N), F = mu_k N g,
-    with the fractions g stored in g[i, 0], g[i, 1]; zero off contact or where mu_s = 0."""
-    rc = NP[NP_RC, i]
+def wall_friction_smooth(wall, v, w, N, rc, mu_s, mu_k):
+    """Smooth kinetic friction of a node (LSODA path) at axial speed v (m/s), rotary speed
+    w (rad/s), normal force N (N), contact radius rc (m): (F_ax, F_tan, g_ax, g_tan) with
+    F = mu_k N g (N); all zero off contact or where mu_s = 0."""
     fa = 0.0
     ft = 0.0
-    g[i, 0] = 0.0
-    g[i, 1] = 0.0
-    if N > 0.0 and NP[NP_MUS, i] > 0.0:
+    ga = 0.0
+    gt = 0.0
+    if N > 0.0 and mu_s > 0.0:
         ga, gt = smooth_friction_direction(v, rc * w, wall[2], wall[0] != COUPLING_RESULTANT)
-        g[i, 0] = ga
-        g[i, 1] = gt
-        fa = NP[NP_MUK, i] * N * ga
-        ft = NP[NP_MUK, i] * N * gt
-    return fa, ft
+        fa = mu_k * N * ga
+        ft = mu_k * N * gt
+    return fa, ft, ga, gt
 
 
 @kernel(inline=True)
