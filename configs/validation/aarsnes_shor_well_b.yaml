@@ -41,32 +41,33 @@ trajectory:
 # interval (hold and kink, integral of sin(inc) over their linear build) on the hold.
 # Their model has no hole diameter; 0.5 m only has to clear the collar OD (below).
 wellbore:
-  - {type: open, bottom_md: 500, diameter: 0.5, friction: {static: 0.3001025, kinetic: 0.1950666}}   # vertical: no wall contact (sin 0 = 0)
+  - {type: open, bottom_md: 500, diameter: 0.5, friction: {static: 0.3001025, kinetic: 0.1950666, law: threshold, threshold_speed: 0.10990}}   # vertical: no wall contact (sin 0 = 0)
   - {type: open, bottom_md: 510, diameter: 0.5, friction: {static: 0.0, kinetic: 0.0}}   # kink: frictionless
-  - {type: open, bottom_md: 600, diameter: 0.5, friction: {static: 0.3030434, kinetic: 0.1969782}}   # x1.009800: their 500-600 m friction on 90 m
+  - {type: open, bottom_md: 600, diameter: 0.5, friction: {static: 0.3030434, kinetic: 0.1969782, law: threshold, threshold_speed: 0.10990}}   # x1.009800: their 500-600 m friction on 90 m
   - {type: open, bottom_md: 610, diameter: 0.5, friction: {static: 0.0, kinetic: 0.0}}   # kink: frictionless
-  - {type: open, bottom_md: 700, diameter: 0.5, friction: {static: 0.3226434, kinetic: 0.2097182}}   # x1.075111: their 600-700 m friction on 90 m
+  - {type: open, bottom_md: 700, diameter: 0.5, friction: {static: 0.3226434, kinetic: 0.2097182, law: threshold, threshold_speed: 0.10990}}   # x1.075111: their 600-700 m friction on 90 m
   - {type: open, bottom_md: 710, diameter: 0.5, friction: {static: 0.0, kinetic: 0.0}}   # kink: frictionless
-  - {type: open, bottom_md: 800, diameter: 0.5, friction: {static: 0.3269107, kinetic: 0.2124920}}   # x1.089330: their 700-800 m friction on 90 m
+  - {type: open, bottom_md: 800, diameter: 0.5, friction: {static: 0.3269107, kinetic: 0.2124920, law: threshold, threshold_speed: 0.10990}}   # x1.089330: their 700-800 m friction on 90 m
   - {type: open, bottom_md: 810, diameter: 0.5, friction: {static: 0.0, kinetic: 0.0}}   # kink: frictionless
-  - {type: open, bottom_md: 900, diameter: 0.5, friction: {static: 0.3288030, kinetic: 0.2137219}}   # x1.095636: their 800-900 m friction on 90 m
+  - {type: open, bottom_md: 900, diameter: 0.5, friction: {static: 0.3288030, kinetic: 0.2137219, law: threshold, threshold_speed: 0.10990}}   # x1.095636: their 800-900 m friction on 90 m
   - {type: open, bottom_md: 910, diameter: 0.5, friction: {static: 0.0, kinetic: 0.0}}   # kink: frictionless
-  - {type: open, bottom_md: 1000, diameter: 0.5, friction: {static: 0.3298867, kinetic: 0.2144263}}   # x1.099247: their 900-1000 m friction on 90 m
+  - {type: open, bottom_md: 1000, diameter: 0.5, friction: {static: 0.3298867, kinetic: 0.2144263, law: threshold, threshold_speed: 0.10990}}   # x1.099247: their 900-1000 m friction on 90 m
   - {type: open, bottom_md: 1010, diameter: 0.5, friction: {static: 0.0, kinetic: 0.0}}   # kink: frictionless
-  - {type: open, bottom_md: 1100, diameter: 0.5, friction: {static: 0.3305994, kinetic: 0.2148896}}   # x1.101622: their 1000-1100 m friction on 90 m
+  - {type: open, bottom_md: 1100, diameter: 0.5, friction: {static: 0.3305994, kinetic: 0.2148896, law: threshold, threshold_speed: 0.10990}}   # x1.101622: their 1000-1100 m friction on 90 m
   - {type: open, bottom_md: 1110, diameter: 0.5, friction: {static: 0.0, kinetic: 0.0}}   # kink: frictionless
-  - {type: open, bottom_md: 1200, diameter: 0.5, friction: {static: 0.3311118, kinetic: 0.2152226}}   # x1.103329: their 1100-1200 m friction on 90 m
+  - {type: open, bottom_md: 1200, diameter: 0.5, friction: {static: 0.3311118, kinetic: 0.2152226, law: threshold, threshold_speed: 0.10990}}   # x1.103329: their 1100-1200 m friction on 90 m
   - {type: open, bottom_md: 1210, diameter: 0.5, friction: {static: 0.0, kinetic: 0.0}}   # kink: frictionless
-  - {type: open, bottom_md: 1300, diameter: 0.5, friction: {static: 0.3315040, kinetic: 0.2154776}}   # x1.104636: their 1200-1300 m friction on 90 m
+  - {type: open, bottom_md: 1300, diameter: 0.5, friction: {static: 0.3315040, kinetic: 0.2154776, law: threshold, threshold_speed: 0.10990}}   # x1.104636: their 1200-1300 m friction on 90 m
   - {type: open, bottom_md: 1310, diameter: 0.5, friction: {static: 0.0, kinetic: 0.0}}   # kink: frictionless
-  - {type: open, bottom_md: 1400, diameter: 0.5, friction: {static: 0.3318191, kinetic: 0.2156824}}   # x1.105686: their 1300-1400 m friction on 90 m
+  - {type: open, bottom_md: 1400, diameter: 0.5, friction: {static: 0.3318191, kinetic: 0.2156824, law: threshold, threshold_speed: 0.10990}}   # x1.105686: their 1300-1400 m friction on 90 m
   - {type: open, bottom_md: 1410, diameter: 0.5, friction: {static: 0.0, kinetic: 0.0}}   # kink: frictionless
-  - {type: open, bottom_md: 1500, diameter: 0.5, friction: {static: 0.3320820, kinetic: 0.2158533}}   # x1.106562: their 1400-1500 m friction on 90 m
+  - {type: open, bottom_md: 1500, diameter: 0.5, friction: {static: 0.3320820, kinetic: 0.2158533, law: threshold, threshold_speed: 0.10990}}   # x1.106562: their 1400-1500 m friction on 90 m
   - {type: open, bottom_md: 1510, diameter: 0.5, friction: {static: 0.0, kinetic: 0.0}}   # kink: frictionless
-  - {type: open, bottom_md: 1600, diameter: 0.5, friction: {static: 0.3323085, kinetic: 0.2160005}}   # x1.107317: their 1500-1600 m friction on 90 m
+  - {type: open, bottom_md: 1600, diameter: 0.5, friction: {static: 0.3323085, kinetic: 0.2160005, law: threshold, threshold_speed: 0.10990}}   # x1.107317: their 1500-1600 m friction on 90 m
   - {type: open, bottom_md: 1610, diameter: 0.5, friction: {static: 0.0, kinetic: 0.0}}   # kink: frictionless
-  - {type: open, bottom_md: 1700, diameter: 0.5, friction: {static: 0.3334472, kinetic: 0.2167407}}   # x1.111111: their 1600-1700 m friction on 90 m
-  - {type: open, bottom_md: 2500, diameter: 0.5, friction: {static: 0.3001025, kinetic: 0.1950666}}   # tangent: pipe and collars
+  - {type: open, bottom_md: 1700, diameter: 0.5, friction: {static: 0.3334472, kinetic: 0.2167407, law: threshold, threshold_speed: 0.10990}}   # x1.111111: their 1600-1700 m friction on 90 m
+  - {type: open, bottom_md: 2270, diameter: 0.5, friction: {static: 0.3001025, kinetic: 0.1950666, law: threshold, threshold_speed: 0.10990}}   # tangent: the pipe; their o_thres 1.5 rad/s x Pro 0.073265 m
+  - {type: open, bottom_md: 2500, diameter: 0.5, friction: {static: 0.3001025, kinetic: 0.1950666, law: threshold, threshold_speed: 0.32993}}   # tangent: the collar; 1.5 rad/s x the equivalent tube's r_c 0.219947 m
 
 # Their wall friction acts on the string's weight in air (no buoyancy) and they have no
 # mud: the smallest fluid density drillsim takes, so the buoyancy factor is 1.

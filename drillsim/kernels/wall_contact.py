@@ -1,29 +1,31 @@
-"""The wall contact of a node, the one place each integrator evaluates it (MODEL.md 1, 2).
+"""The wall contact of a node: where each path evaluates the normal force and the friction.
 
-`wall_parameters` reads the plan's choices from SP once per step (before the node loop,
-where the integrators always read them); then, per node, each a switch on those choices
-(NP for per-node data):
+`wall_parameters` reads the plan's wall-contact choices from SP once per step, before
+the node loop (where the integrators always read them). Per node:
 
-* `wall_normal_force`: N_i from the segment forces (today the soft-string model with the
-  tension chosen by SP_NF_AVG). The fixed step, the smooth right-hand side and the
-  outputs all call it, so a new normal-force model (e.g. weight only, or a buckling
-  contact force added to N) is added here once.
-* `wall_friction_step`: one local implicit step of the stick-slip element at node i
-  (fixed step; `friction.contact_2d` or `friction.contact_independent` by SP_COUPLING).
-* `wall_friction_smooth`: the tanh-regularised kinetic friction of the LSODA path.
-* `wall_friction_output`: the friction force and stuck flag that the element's state
-  carries, for the output channels.
+* `wall_normal_force`: N_i from the segment tensions above and below the node: the
+  soft-string model with the tension chosen by SP_NF_AVG. The plan's `weight_only`
+  model is this formula with the segments' curvature (NP_DINC, NP_DAZI) set to zero by
+  the model builder, N = |W sin a|, so the kernels need no branch for it. The fixed
+  step, the smooth right-hand side and the outputs all call it: a new normal-force
+  model (a buckling contact force added to N) is added here once.
+* the friction of the fixed step is called at one place in `step.step`: the element of
+  `drillsim.kernels.friction` (`contact_2d` / `contact_independent` by SP_COUPLING) with
+  the sliding coefficient of `law_friction` for a node whose law NP_LAW is not the
+  element: the Stribeck sliding coefficient (`sliding_coefficients`) or the threshold
+  law of `drillsim.kernels.friction_laws`; `wall_friction_smooth` is the tanh law of the LSODA path, scaled to
+  each law's level; `wall_friction_output` the friction force and stuck flag a
+  contact's state carries, for the output channels.
 
-The per-node friction law (NP_LAW, with NP_LAW_SPEED and NP_LAW_EXP;
-`drillsim.kernels.friction_laws`) is the switch inside the friction calls, the same in
-both paths: the element, the element sliding on a Stribeck curve, or the threshold law.
+The per-node pieces take numbers, not arrays: numba splices an inline piece into the
+node loop, and an array argument would cost a reference-count update per node and
+call (about a third of the step's time for the friction call, measured).
 """
-
 from __future__ import annotations
 
 import math
 
-from drillsim.kernels.enums import COUPLING_RESULTANT, NF_TENSION_ABOVE, NF_WEIGHT_ONLY
+from drillsim.kernels.enums import COUPLING_RESULTANT, NF_TENSION_ABOVE
 from drillsim.kernels.friction import (
     STICK,
     contact_2d,
@@ -48,24 +50,14 @@ from drillsim.layout import (
     G_TAN,
     MODE_AX,
     MODE_TAN,
-    NP_DAZI,
-    NP_DINC,
-    NP_J,
     NP_LAW,
-    NP_LAW_EXP,
-    NP_LAW_SPEED,
-    NP_M,
     NP_MUK,
     NP_MUS,
-    NP_RC,
-    NP_SIN,
-    NP_W,
     Q_AX,
     Q_TAN,
     SP_COUPLING,
     SP_DELTA0,
     SP_NF_AVG,
-    SP_NF_MODEL,
     SP_V_B,
     SP_ZETA_A,
 )
@@ -74,125 +66,99 @@ from drillsim.layout import (
 @kernel(inline=True)
 def wall_parameters(SP):
     """The plan's wall-contact choices, read once per step before the node loop:
-    (coupling, tension for N, v_b (m/s), delta0 (m), zeta_a, normal-force model) of
-    SP_COUPLING, SP_NF_AVG, SP_V_B, SP_DELTA0, SP_ZETA_A, SP_NF_MODEL."""
-    return (SP[SP_COUPLING], SP[SP_NF_AVG], SP[SP_V_B], SP[SP_DELTA0], SP[SP_ZETA_A],
-            SP[SP_NF_MODEL])
+    (coupling, tension for N, v_b (m/s), delta0 (m), zeta_a) of SP_COUPLING, SP_NF_AVG,
+    SP_V_B, SP_DELTA0, SP_ZETA_A."""
+    return SP[SP_COUPLING], SP[SP_NF_AVG], SP[SP_V_B], SP[SP_DELTA0], SP[SP_ZETA_A]
 
 
 @kernel(inline=True)
-def wall_normal_force(NP, wall, f, i):
-    """Wall normal force on node i (N) from the segment tensions f (N)."""
-    if wall[5] == NF_WEIGHT_ONLY:
-        # N = |W sin a|: the buoyed weight's normal component, no tension x curvature
-        return soft_string_normal_force(0.0, NP[NP_W, i], NP[NP_SIN, i], NP[NP_DINC, i],
-                                        NP[NP_DAZI, i])
+def wall_normal_force(wall, f_above, f_below, W, sin_inc, dinc, dazi):
+    """Wall normal force on a node (N) from the tensions of the springs above and below
+    it (N, tension +), its buoyed weight W (N), the sine of its mean inclination and the
+    inclination and azimuth changes across it (rad)."""
     if wall[1] != NF_TENSION_ABOVE:
         # T_i = (f_{i-1,i} + f_{i,i+1}) / 2
-        T = 0.5 * (f[i] + f[i + 1])
+        T = 0.5 * (f_above + f_below)
     else:
         # T_i = f_{i-1,i}, the spring above
-        T = f[i]
-    return soft_string_normal_force(T, NP[NP_W, i], NP[NP_SIN, i], NP[NP_DINC, i],
-                                    NP[NP_DAZI, i])
+        T = f_above
+    return soft_string_normal_force(T, W, sin_inc, dinc, dazi)
 
 
 @kernel(inline=True)
-def wall_friction_step(NP, wall, fs, i, v, w, p_ax, p_t, h, N, kx_ax, cx_ax, cx_t):
-    """The friction element of node i over one step, with the node's new velocities.
+def sliding_coefficients(resultant, law, u_ax, u_tan, mu_s, mu_k, v_s, delta):
+    """(mu_ax, mu_tan): the element's sliding coefficient in each direction at the
+    sliding velocity of the step start (m/s): mu_k, or on the Stribeck curve mu(|u|)
+    (resultant: the speed |u|; independent: each direction's own speed)."""
+    if law != FRICTION_LAW_STRIBECK:
+        return mu_k, mu_k
+    if resultant:
+        mu = stribeck_coefficient(math.sqrt(u_ax * u_ax + u_tan * u_tan), mu_s, mu_k, v_s,
+                                  delta)
+        return mu, mu
+    return (stribeck_coefficient(abs(u_ax), mu_s, mu_k, v_s, delta),
+            stribeck_coefficient(abs(u_tan), mu_s, mu_k, v_s, delta))
 
-    v (m/s), w (rad/s): node velocities at the start of the step; p_ax (N), p_t (N m):
-    every other force and torque on the node (explicit); N: normal force (N); kx_ax,
-    cx_ax, cx_t: further local implicit axial spring / damper (N/m, N s/m) and torsional
-    damper (N m s/rad) whose explicit part is already in p_ax / p_t (the bit contact).
-    The tangential direction is taken at the contact radius: u = r_c omega, P = p_t / r_c,
-    m_tan = J / r_c^2. Returns (v', omega', F_ax (N), F_tan (N)); the force on the pipe
-    is -F, its torque -F_tan r_c.
-    """
-    coupling, _nf, v_b, delta0, zeta, _nf_model = wall
-    rc = NP[NP_RC, i]
-    m = NP[NP_M, i]
-    m_t = NP[NP_J, i] / (rc * rc)
-    law = NP[NP_LAW, i]
+
+@kernel
+def law_friction(resultant, law, u_ax, u_tan, P_ax, P_tan, m_ax, m_tan, h, N, mu_s, mu_k,
+                 v_law, delta, delta0, zeta, v_b, kx_ax, cx_ax, kx_tan, cx_tan, fs, j):
+    """Contact j over one step with a low-speed law (`friction_laws`): the threshold law,
+    or the element sliding on the Stribeck curve (`sliding_coefficients`). Arguments as
+    `friction.contact_2d`, plus the law's code, speed v_law (m/s) and exponent delta.
+    The force of the step is kept in fs (F_AX, F_TAN) for the output channels. A called
+    kernel: its array argument costs only at the nodes that use a law."""
     if law == FRICTION_LAW_THRESHOLD:
-        if coupling == COUPLING_RESULTANT:
-            ua, ut, fa, ft = threshold_2d(v, rc * w, p_ax, p_t / rc, m, m_t, h, N,
-                                          NP[NP_MUS, i], NP[NP_MUK, i], NP[NP_LAW_SPEED, i],
-                                          kx_ax, cx_ax, 0.0, cx_t / (rc * rc), fs, i)
-        else:
-            ua, ut, fa, ft = threshold_independent(v, rc * w, p_ax, p_t / rc, m, m_t, h, N,
-                                                   NP[NP_MUS, i], NP[NP_MUK, i],
-                                                   NP[NP_LAW_SPEED, i], kx_ax, cx_ax, 0.0,
-                                                   cx_t / (rc * rc), fs, i)
-        return ua, ut / rc, fa, ft
-    # the element's sliding coefficient: mu_k, or mu(|u|) on the Stribeck curve at the
-    # sliding speed of the step start (resultant: |u|; independent: each direction's)
-    mu_ax = NP[NP_MUK, i]
-    mu_tan = mu_ax
-    if law == FRICTION_LAW_STRIBECK:
-        if coupling == COUPLING_RESULTANT:
-            mu_ax = stribeck_coefficient(math.sqrt(v * v + rc * w * rc * w), NP[NP_MUS, i],
-                                         NP[NP_MUK, i], NP[NP_LAW_SPEED, i], NP[NP_LAW_EXP, i])
-            mu_tan = mu_ax
-        else:
-            mu_ax = stribeck_coefficient(abs(v), NP[NP_MUS, i], NP[NP_MUK, i],
-                                         NP[NP_LAW_SPEED, i], NP[NP_LAW_EXP, i])
-            mu_tan = stribeck_coefficient(abs(rc * w), NP[NP_MUS, i], NP[NP_MUK, i],
-                                          NP[NP_LAW_SPEED, i], NP[NP_LAW_EXP, i])
-    if coupling == COUPLING_RESULTANT:
-        ua, ut, fa, ft = contact_2d(v, rc * w, p_ax, p_t / rc, m, m_t, h, N, NP[NP_MUS, i],
-                                    mu_ax, delta0, zeta, v_b, kx_ax, cx_ax, 0.0,
-                                    cx_t / (rc * rc), fs, i)
+        if resultant:
+            return threshold_2d(u_ax, u_tan, P_ax, P_tan, m_ax, m_tan, h, N, mu_s, mu_k,
+                                v_law, kx_ax, cx_ax, kx_tan, cx_tan, fs, j)
+        return threshold_independent(u_ax, u_tan, P_ax, P_tan, m_ax, m_tan, h, N, mu_s,
+                                     mu_k, v_law, kx_ax, cx_ax, kx_tan, cx_tan, fs, j)
+    mu_ax, mu_tan = sliding_coefficients(resultant, law, u_ax, u_tan, mu_s, mu_k, v_law,
+                                         delta)
+    if resultant:
+        ua, ut, fa, ft = contact_2d(u_ax, u_tan, P_ax, P_tan, m_ax, m_tan, h, N, mu_s, mu_ax,
+                                    delta0, zeta, v_b, kx_ax, cx_ax, kx_tan, cx_tan, fs, j)
     else:
-        ua, ut, fa, ft = contact_independent(v, rc * w, p_ax, p_t / rc, m, m_t, h, N,
-                                             NP[NP_MUS, i], mu_ax, mu_tan, delta0, zeta,
-                                             v_b, kx_ax, cx_ax, 0.0, cx_t / (rc * rc), fs, i)
-    if law != FRICTION_LAW_ELEMENT:
-        fs[i, F_AX] = fa
-        fs[i, F_TAN] = ft
-    return ua, ut / rc, fa, ft
+        ua, ut, fa, ft = contact_independent(u_ax, u_tan, P_ax, P_tan, m_ax, m_tan, h, N,
+                                             mu_s, mu_ax, mu_tan, delta0, zeta, v_b, kx_ax,
+                                             cx_ax, kx_tan, cx_tan, fs, j)
+    fs[j, F_AX] = fa
+    fs[j, F_TAN] = ft
+    return ua, ut, fa, ft
 
 
 @kernel(inline=True)
-def wall_friction_smooth(NP, wall, i, v, w, N, g):
-    """Smooth friction of node i (LSODA path): (F_ax, F_tan) (N), F = mu_k N g, with the
-    fractions g stored in g[i, 0], g[i, 1]; zero off contact or where mu_s = 0.
+def wall_friction_smooth(wall, v, w, N, rc, mu_s, mu_k, law, v_law, delta):
+    """Smooth friction of a node (LSODA path) at axial speed v (m/s), rotary speed w
+    (rad/s), normal force N (N), contact radius rc (m): (F_ax, F_tan, g_ax, g_tan) with
+    F = mu_k N g (N); all zero off contact or where mu_s = 0.
 
     element: mu_k N tanh(|u| / v_s) u / |u| (no static friction); stribeck: the same with
-    mu(|u|) of the Stribeck curve; threshold: with mu_s below the threshold speed and
-    mu_k above, joined by a tanh step as wide as the smoothing speed v_s
-    (`friction_laws.threshold_coefficient_smooth`). g = F / (mu_k N) in every case.
+    mu(|u|) of the Stribeck curve; threshold: with mu_s below the threshold speed v_law
+    and mu_k above, joined by a tanh step as wide as the smoothing speed v_s
+    (`friction_laws.threshold_coefficient_smooth`).
     """
-    rc = NP[NP_RC, i]
     fa = 0.0
     ft = 0.0
-    g[i, 0] = 0.0
-    g[i, 1] = 0.0
-    if N > 0.0 and NP[NP_MUS, i] > 0.0:
+    ga = 0.0
+    gt = 0.0
+    if N > 0.0 and mu_s > 0.0:
         independent = wall[0] != COUPLING_RESULTANT
         ga, gt = smooth_friction_direction(v, rc * w, wall[2], independent)
-        law = NP[NP_LAW, i]
-        if law != FRICTION_LAW_ELEMENT and NP[NP_MUK, i] > 0.0:
+        if law != FRICTION_LAW_ELEMENT and mu_k > 0.0:
             # scale the kinetic fractions by mu(|u|) / mu_k, per direction if independent
             s_ax = abs(v) if independent else math.sqrt(v * v + rc * w * rc * w)
             s_tan = abs(rc * w) if independent else s_ax
-            ga *= _smooth_level(NP, wall, i, s_ax) / NP[NP_MUK, i]
-            gt *= _smooth_level(NP, wall, i, s_tan) / NP[NP_MUK, i]
-        g[i, 0] = ga
-        g[i, 1] = gt
-        fa = NP[NP_MUK, i] * N * ga
-        ft = NP[NP_MUK, i] * N * gt
-    return fa, ft
-
-
-@kernel(inline=True)
-def _smooth_level(NP, wall, i, speed):
-    """The friction coefficient of the smooth path at a sliding speed (m/s)."""
-    if NP[NP_LAW, i] == FRICTION_LAW_STRIBECK:
-        return stribeck_coefficient(speed, NP[NP_MUS, i], NP[NP_MUK, i], NP[NP_LAW_SPEED, i],
-                                    NP[NP_LAW_EXP, i])
-    return threshold_coefficient_smooth(speed, NP[NP_MUS, i], NP[NP_MUK, i],
-                                        NP[NP_LAW_SPEED, i], wall[2])
+            if law == FRICTION_LAW_STRIBECK:
+                ga *= stribeck_coefficient(s_ax, mu_s, mu_k, v_law, delta) / mu_k
+                gt *= stribeck_coefficient(s_tan, mu_s, mu_k, v_law, delta) / mu_k
+            else:
+                ga *= threshold_coefficient_smooth(s_ax, mu_s, mu_k, v_law, wall[2]) / mu_k
+                gt *= threshold_coefficient_smooth(s_tan, mu_s, mu_k, v_law, wall[2]) / mu_k
+        fa = mu_k * N * ga
+        ft = mu_k * N * gt
+    return fa, ft, ga, gt
 
 
 @kernel(inline=True)

@@ -73,8 +73,9 @@ NODE_PARAMETERS = _table("Node parameters", "NP[row, i]", "N_NP", [
     ("NP_W", "N", "buoyed weight"),
     ("NP_COS", "1", "cos of the mean inclination"),
     ("NP_SIN", "1", "sin of the mean inclination"),
-    ("NP_DINC", "rad", "inclination change across the segment"),
-    ("NP_DAZI", "rad", "azimuth change across the segment"),
+    ("NP_DINC", "rad", "inclination change across the segment (0 with normal_force_model "
+                       "weight_only)"),
+    ("NP_DAZI", "rad", "azimuth change across the segment (0 with weight_only)"),
     ("NP_RC", "m", "contact radius"),
     ("NP_MUS", "1", "static friction coefficient"),
     ("NP_MUK", "1", "kinetic friction coefficient"),
@@ -158,8 +159,6 @@ SCALARS = _table("Scalar parameters", "SP[k]", "N_SP", [
     ("SP_DT_MU", "1", "detournay: contact friction coefficient"),
     ("SP_DT_GAMMA", "1", "detournay: bit geometry factor"),
     ("SP_DT_OMEGA_S", "rad/s", "detournay: sign regularisation speed"),
-    ("SP_NF_MODEL", "-", "normal-force model: NF_SOFT_STRING (tension and curvature), "
-                         "NF_WEIGHT_ONLY (the buoyed weight's normal component alone)"),
 ])
 
 # instantaneous values of the last step (fixed step) or evaluation (rhs)

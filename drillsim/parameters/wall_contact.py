@@ -11,7 +11,7 @@ import numpy as np
 
 from drillsim import layout as L
 from drillsim.config.schema import WellPlan
-from drillsim.kernels.enums import COUPLINGS, NF_MODELS, NF_TENSIONS
+from drillsim.kernels.enums import COUPLINGS, NF_TENSIONS
 from drillsim.kernels.friction_laws import FRICTION_LAW_STRIBECK, FRICTION_LAW_THRESHOLD
 from drillsim.segments import SegmentBundle
 
@@ -19,7 +19,8 @@ from drillsim.segments import SegmentBundle
 def wall_contact_parameters(plan: WellPlan, bundle: SegmentBundle, NP: np.ndarray,
                             SP: np.ndarray) -> None:
     """Contact radius, friction coefficients and friction law per node; stick band,
-    asperity and coupling of the element; the normal-force model and its tension."""
+    asperity and coupling of the element; the normal-force model and its tension.
+    Runs after the string chain (`node_parameters`), whose curvature rows it may clear."""
     sim = plan.simulation
     NP[L.NP_RC] = bundle.contact_radius
     NP[L.NP_MUS] = bundle.mu_static
@@ -36,4 +37,8 @@ def wall_contact_parameters(plan: WellPlan, bundle: SegmentBundle, NP: np.ndarra
     SP[L.SP_ZETA_A] = sim.asperity_damping_ratio
     SP[L.SP_COUPLING] = COUPLINGS[sim.friction_coupling]
     SP[L.SP_NF_AVG] = NF_TENSIONS[sim.normal_force_tension]
-    SP[L.SP_NF_MODEL] = NF_MODELS[sim.normal_force_model]
+    if sim.normal_force_model == "weight_only":
+        # N = |W sin a| (the simplification of several published models): the soft-string
+        # formula without the segments' curvature, so no tension x curvature term
+        NP[L.NP_DINC] = 0.0
+        NP[L.NP_DAZI] = 0.0

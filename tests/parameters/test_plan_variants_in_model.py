@@ -181,9 +181,9 @@ def test_model_carries_the_normal_force_model_and_the_new_resolved_parameters():
 
 
 def test_the_laws_reach_the_kernel_rows():
-    """NP_LAW / NP_LAW_SPEED / NP_LAW_EXP per node and SP_NF_MODEL, from the plan."""
+    """NP_LAW / NP_LAW_SPEED / NP_LAW_EXP per node from the plan; weight_only clears the
+    curvature rows NP_DINC / NP_DAZI (N = |W sin a|)."""
     from drillsim import layout as L
-    from drillsim.kernels.enums import NF_SOFT_STRING, NF_WEIGHT_ONLY
 
     for overrides, code, speed, exponent in (
             (OPEN_STRIBECK, FRICTION_LAW_STRIBECK, 0.02, 1.5),
@@ -198,10 +198,11 @@ def test_the_laws_reach_the_kernel_rows():
         assert np.all(model.NP[L.NP_LAW_SPEED][open_hole] == expected_speed)
         assert np.all(model.NP[L.NP_LAW_SPEED][~open_hole] == 0.0)
         assert np.all(model.NP[L.NP_LAW_EXP][open_hole] == exponent)
-        assert model.SP[L.SP_NF_MODEL] == NF_SOFT_STRING
+        assert np.any(model.NP[L.NP_DINC] != 0.0)
     loaded, bundle, trajectory = _bundle(HORIZONTAL, ["simulation.normal_force_model=weight_only"])
     model = build_model(loaded.plan, trajectory, bundle, base_dir=loaded.base_dir)
-    assert model.SP[L.SP_NF_MODEL] == NF_WEIGHT_ONLY
+    assert np.all(model.NP[L.NP_DINC] == 0.0) and np.all(model.NP[L.NP_DAZI] == 0.0)
+    assert np.array_equal(model.NP[L.NP_SIN], np.sin(bundle.inc_mean))
 
 
 @pytest.mark.parametrize("law", ["stribeck, stribeck_speed: 0.01", "threshold"])
