@@ -12,7 +12,10 @@ finished sweep (every case reused), the error for an unreachable Dask scheduler,
 delay from SIGINT to the exit of a running `drillsim run`, and the peak memory of a run
 10x longer (the samples go to disk in chunks, so it should not grow).
 
-Usage:  python scripts/bench.py [--duration 20] [--json] [--section all|speed|responsiveness]
+Friction laws (issue 11): the 30 m example drilling with the open hole on the
+`stribeck` and the `threshold` law, against the same run with the element.
+
+Usage:  python scripts/bench.py [--duration 20] [--json] [--section all|speed|responsiveness|laws]
 Each timed simulation runs in its own process (single core: NUMBA_NUM_THREADS=1).
 """
 
@@ -39,7 +42,7 @@ from drillsim.config.loader import load_plan
 from drillsim import simulation
 from drillsim.stability import model_step_limit
 plan, seg, duration, out, mode = sys.argv[1], sys.argv[2], float(sys.argv[3]), sys.argv[4], sys.argv[5]
-overrides = [f"simulation.segment_length={seg}", f"operation.mode={mode}"]
+overrides = [f"simulation.segment_length={seg}", f"operation.mode={mode}"] + sys.argv[6:]
 loaded = load_plan(plan, overrides)
 t_load = time.perf_counter()
 # compile (or load from cache) with a tiny run first
@@ -114,8 +117,7 @@ simulation.run(load_plan(sys.argv[1]), Path(sys.argv[2]), overwrite=True,
 print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0)  # MiB on Linux
 """
 
-SWEEP_CLI = ("from drillsim.cli import app; from drillsim.cli_sweep import register; "
-             "register(app); app()")
+SWEEP_CLI = "from drillsim.cli import app; app()"
 
 
 def responsiveness(env: dict, tmp: Path) -> dict:
@@ -176,7 +178,8 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--duration", type=float, default=20.0, help="simulated seconds per run")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
-    parser.add_argument("--section", choices=("all", "speed", "responsiveness"), default="all",
+    parser.add_argument("--section", choices=("all", "speed", "responsiveness", "laws"),
+                        default="all",
                         help="which figures to measure")
     args = parser.parse_args()
     env = dict(os.environ, NUMBA_NUM_THREADS="1")
@@ -186,6 +189,12 @@ def main() -> None:
             results["responsiveness"] = responsiveness(env, Path(tmp))
     if args.section == "responsiveness":
         _print_responsiveness(results, args.json)
+        return
+    if args.section in ("all", "laws"):
+        with tempfile.TemporaryDirectory() as tmp:
+            results["laws"] = friction_laws(env, str(Path(tmp) / "laws.h5"), args.duration)
+    if args.section == "laws":
+        _print_laws(results, args.json)
         return
     with tempfile.TemporaryDirectory() as tmp:
         out = str(Path(tmp) / "bench.h5")
@@ -228,6 +237,41 @@ def main() -> None:
     print(f"torque-drag on 10,000 segments: {results['torque_drag_10k_segments_s'] * 1e3:.1f} ms")
     if "responsiveness" in results:
         _print_responsiveness(results, False, header=False)
+    if "laws" in results:
+        _print_laws(results, False, header=False)
+
+
+LAW_OVERRIDES = {
+    "element": [],
+    "stribeck": ["wellbore.1.friction={static: 0.30, kinetic: 0.25, law: stribeck, "
+                 "stribeck_speed: 0.01}"],
+    "threshold": ["wellbore.1.friction={static: 0.30, kinetic: 0.25, law: threshold, "
+                  "threshold_speed: 0.01}"],
+}
+
+
+def friction_laws(env: dict, out: str, duration: float, repeats: int = 3) -> dict:
+    """Steps per second of the 30 m example drilling with each open-hole friction law,
+    interleaved `repeats` times (the best of each), and the cost against the element."""
+    best: dict = {}
+    for _ in range(repeats):
+        for law, overrides in LAW_OVERRIDES.items():
+            r = json.loads(run_py(RUN_ONE, str(PLAN), "30", str(duration), out, "drilling",
+                                  *overrides, env=env))
+            best[law] = max(best.get(law, 0.0), r["steps_per_s"])
+    return {law: {"steps_per_s": v, "cost_vs_element": best["element"] / v - 1.0}
+            for law, v in best.items()}
+
+
+def _print_laws(results: dict, as_json: bool, header: bool = True) -> None:
+    if as_json:
+        print(json.dumps(results, indent=2))
+        return
+    if header:
+        print(f"machine: {results['machine']}")
+    for law, r in results["laws"].items():
+        print(f"friction law {law:<10} {r['steps_per_s']:>9.0f} steps/s  "
+              f"cost vs element {100 * r['cost_vs_element']:+.1f} %")
 
 
 def _print_responsiveness(results: dict, as_json: bool, header: bool = True) -> None:
