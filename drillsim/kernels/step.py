@@ -261,13 +261,13 @@ def step(y, fs, NP, SP, E, t, h, f, tau, v_old, w_old, aux):
     for i in range(n):
         vi = v_old[i]
         wi = w_old[i]
-        # T_i = (f_{i-1,i} + f_{i,i+1}) / 2   (or the spring above alone)
+        # N_i from the tension at the node (the one normal-force call, wall_contact)
         W = NP[NP_W, i]
         N = wall_normal_force(wall, f[i], f[i + 1], W, NP[NP_SIN, i], NP[NP_DINC, i],
                               NP[NP_DAZI, i])
         # m_i a_i = f_{i,i+1} - f_{i-1,i} + W_i cos(a_i) - c_h v_i + F_ag
         p_ax = axial_load(NP, f, i, vi, f_ag)
-        # J_i dw_i/dt = tau_{i-1,i} - tau_{i,i+1} - c_v w_i   (- T_m on the motor housing)
+        # J_i dw_i/dt = tau_{i-1,i} - tau_{i,i+1} - c_v w_i
         p_t = torsional_load(NP, tau, i, wi)
         kx_ax = 0.0
         cx_ax = 0.0
@@ -275,6 +275,7 @@ def step(y, fs, NP, SP, E, t, h, f, tau, v_old, w_old, aux):
         rc = NP[NP_RC, i]
         if i == ib:
             if motor:
+                # - T_m on the motor housing
                 p_t -= t_motor
             elif tob_slope > 0.0:
                 cx_t = tob_slope
