@@ -31,7 +31,7 @@ from drillsim.config.loader import LoadedPlan, load_plan, load_plan_text
 from drillsim.errors import ConfigError, FieldDataError, OutputError, Problem
 from drillsim.model import resolved_variants
 from drillsim.modes import axial_frequencies, torsional_frequencies
-from drillsim.params import build_bundle, hole_depth
+from drillsim.params import build_bundle, hole_depth, normal_force_bundle
 from drillsim.stability import step_limit
 from drillsim.torque_drag import torque_drag as soft_string_torque_drag
 from drillsim.trajectory import trajectory_from_config
@@ -101,7 +101,8 @@ def validate(plan: PlanLike, overrides: Sequence[str] | None = None) -> dict:
         torsional = torsional_frequencies(bundle, 5).tolist()
     except ValueError as exc:  # a string whose modes cannot be computed (as at `run`)
         raise ConfigError([Problem("string", str(exc))], str(loaded.path)) from None
-    static = soft_string_torque_drag(bundle, block_weight=plan.rig.block_weight)
+    static = soft_string_torque_drag(normal_force_bundle(plan, bundle),
+                                     block_weight=plan.rig.block_weight)
     return {
         "name": plan.name,
         "hole_depth_md": depth,
@@ -140,8 +141,8 @@ def torque_drag(plan: PlanLike, overrides: Sequence[str] | None = None, *,
         raise ConfigError([Problem("--wob/--tob", str(exc))]) from None
     loaded = load(plan, overrides)
     _, bundle = _bundle(loaded)
-    r = soft_string_torque_drag(bundle, wob=wob_n, tob=tob_nm,
-                                block_weight=loaded.plan.rig.block_weight)
+    r = soft_string_torque_drag(normal_force_bundle(loaded.plan, bundle), wob=wob_n,
+                                tob=tob_nm, block_weight=loaded.plan.rig.block_weight)
     return {
         "pick_up_hookload": float(r.pick_up_hookload),
         "slack_off_hookload": float(r.slack_off_hookload),

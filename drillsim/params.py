@@ -25,6 +25,7 @@ E and G enter the springs k_a = E A / L and k_t = G I_p / L of the component's s
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -345,3 +346,14 @@ def bundle_from_loaded(loaded, **kwargs) -> tuple[SegmentBundle, Trajectory]:
     """Trajectory and bundle of a LoadedPlan (drillsim.config.loader)."""
     trajectory = trajectory_from_config(loaded.plan.trajectory, loaded.base_dir)
     return build_bundle(loaded.plan, trajectory, **kwargs), trajectory
+
+
+def normal_force_bundle(plan: WellPlan, bundle: SegmentBundle) -> SegmentBundle:
+    """The bundle as the plan's normal-force model sees it: with `weight_only` the
+    segments' curvature is dropped (dinc = dazi = 0), so the soft-string N becomes
+    |W sin a| in the static torque and drag as in the dynamic model
+    (parameters/wall_contact.py clears the same rows of NP)."""
+    if plan.simulation.normal_force_model != "weight_only":
+        return bundle
+    return dataclasses.replace(bundle, dinc=np.zeros_like(bundle.dinc),
+                               dazi=np.zeros_like(bundle.dazi))

@@ -50,7 +50,7 @@ MUTATIONS = [
              "    polar = np.pi / 16 * (od**4 - bore**4)\n"),
     Mutation("no_buoyancy", "buoyancy dropped (W_b = W_air)",
              "drillsim/params.py",
-             "    weight_buoyed = weight_air * (1.0 - rho_f / rho_s)\n",
+             "    weight_buoyed = weight_air * (1.0 - rho_f / rho)\n",
              "    weight_buoyed = weight_air * 1.0\n"),
     Mutation("curvature_sign", "curvature term T da with the wrong sign in the dynamic "
              "soft-string normal force",
@@ -71,9 +71,9 @@ MUTATIONS = [
              "                contact_radius = float(component.tool_joint_od) / 2\n",
              "                contact_radius = od / 2\n"),
     Mutation("agitator_sign", "agitator force applied uphole (wrong sign on the node)",
-             "drillsim/kernels/step.py",
-             "- NP[NP_CH, i] * vi + NP[NP_AG, i] * f_ag\n",
-             "- NP[NP_CH, i] * vi - NP[NP_AG, i] * f_ag\n"),
+             "drillsim/kernels/assembly.py",
+             "- NP[NP_CH, i] * v + NP[NP_AG, i] * f_ag\n",
+             "- NP[NP_CH, i] * v - NP[NP_AG, i] * f_ag\n"),
 ]
 
 # CI-sized: the verification tier, the agitator and drilling machinery

@@ -42,11 +42,12 @@ def check_operating_point(plan: WellPlan, bundle: SegmentBundle, SP: np.ndarray,
     """
     from drillsim.parameters.operation import surface_speed
     from drillsim.parameters.top_drive import available_quill_torque
+    from drillsim.params import normal_force_bundle
     from drillsim.torque_drag import torque_drag
 
     op = plan.operation
     problems = []
-    static = torque_drag(bundle)
+    static = torque_drag(normal_force_bundle(plan, bundle))
     hanging = float(static.rotating_hookload)
     if on_bottom and op.wob_setpoint >= hanging:
         problems.append(Problem(

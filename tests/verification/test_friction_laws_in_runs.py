@@ -148,3 +148,27 @@ def test_weight_only_normal_force_is_the_buoyed_weight_component(tmp_path):
         soft_normal = f["string/normal_force"][()][-1]
     build = (md > 1150.0) & (md < 1350.0)
     assert np.all(np.abs(soft_normal[build] - normal[-1][build]) > 1.0)  # the curvature term
+
+
+def test_weight_only_dynamic_at_steady_state_matches_its_static_model():
+    """V10 with `weight_only`: rotating off bottom at 60 rpm, once the start-up has
+    decayed (40-60 s), the surface torque equals the static torque and drag on the same
+    normal-force model (params.normal_force_bundle) plus the mud's viscous torque; and it
+    differs from the soft-string value, so the check sees the model. 0.5 %, as V10b's
+    settled window (measured 4e-7 there)."""
+    from drillsim import layout as L
+    from drillsim.params import normal_force_bundle
+    from drillsim.torque_drag import torque_drag
+
+    r = dh.simulate(dh.HORIZONTAL_WELL, 60.0, "simulation.normal_force_model=weight_only")
+    model = r.model
+    omega = 2.0 * np.pi  # 60 rpm
+    viscous = float(np.sum(model.NP[L.NP_CV])) * omega
+    static = torque_drag(normal_force_bundle(model.plan, model.bundle),
+                         block_weight=model.plan.rig.block_weight)
+    soft = torque_drag(model.bundle, block_weight=model.plan.rig.block_weight)
+    assert abs(static.off_bottom_torque / soft.off_bottom_torque - 1.0) > 0.003
+    torque = r.mean(L.O_SURF_TORQUE, 40.0, 60.0)
+    assert torque == pytest.approx(static.off_bottom_torque + viscous, rel=5e-3)
+    hookload = r.mean(L.O_HOOKLOAD, 40.0, 60.0)
+    assert hookload == pytest.approx(static.rotating_hookload, rel=5e-3)
