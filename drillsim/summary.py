@@ -10,8 +10,8 @@ import h5py
 import numpy as np
 
 from drillsim.errors import DrillsimError
+from drillsim.units import RPM_TO_RAD_S
 
-RPM = 2.0 * math.pi / 60.0
 STUCK_SPEED = 0.05  # rad/s: stuck-speed threshold when the run file names none
 
 
@@ -92,9 +92,9 @@ def summarize(path: Path | str, start: float | None = None) -> dict:
             "rop_mean": float(np.mean(rop)),
             "hookload_mean": float(np.mean(hookload)),
             "surface_torque_mean": float(np.mean(torque)),
-            "bit_rpm_mean": mean_speed / RPM,
-            "bit_rpm_min": float(np.min(omega)) / RPM,
-            "bit_rpm_max": float(np.max(omega)) / RPM,
+            "bit_rpm_mean": mean_speed / RPM_TO_RAD_S,
+            "bit_rpm_min": float(np.min(omega)) / RPM_TO_RAD_S,
+            "bit_rpm_max": float(np.max(omega)) / RPM_TO_RAD_S,
             "stick_slip_severity": _finite_or_none(severity),
             "bit_stuck_fraction": float(np.mean(np.abs(omega) < stuck_speed)),
             "bounce_fraction": float(np.mean(contact < 0.5)) if on_bottom else 0.0,
