@@ -74,6 +74,12 @@ MUTATIONS = [
              "drillsim/kernels/assembly.py",
              "- NP[NP_CH, i] * v + NP[NP_AG, i] * f_ag\n",
              "- NP[NP_CH, i] * v - NP[NP_AG, i] * f_ag\n"),
+    Mutation("threshold_kinetic_in_band", "threshold law: the kinetic instead of the static "
+             "level below the threshold speed (resultant)",
+             "drillsim/kernels/friction_laws.py",
+             "        hold = math.sqrt(ha * ha + ht * ht)\n        if hold <= cap:\n",
+             "        hold = math.sqrt(ha * ha + ht * ht)\n        cap = mu_k * N\n"
+             "        if hold <= cap:\n"),
 ]
 
 # CI-sized: the verification tier, the agitator and drilling machinery
@@ -81,6 +87,7 @@ TEST_FILES = [
     "tests/verification/test_sections.py",
     "tests/verification/test_torque_drag.py",
     "tests/verification/test_friction_element.py",
+    "tests/verification/test_friction_laws.py",
     "tests/verification/test_modes.py",
     "tests/verification/test_dynamics.py",
     "tests/agitator/test_agitator_in_run.py",

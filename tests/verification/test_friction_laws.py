@@ -293,6 +293,15 @@ def test_threshold_2d_along_the_resultant():
                                   0.01, 0.0, 0.0, 0.0, 0.0, fs, 0)
     assert (ua, ut, Fa, Ft) == (0.0, 0.0, 2.0, 1.5) and fs[0, MODE_AX] == 0.0
     assert (fs[0, F_AX], fs[0, F_TAN]) == (2.0, 1.5)
+    # a needed force between mu_k N and mu_s N is held too: the static level in the band
+    need = 0.5 * (MU_K + MU_S) * N_LOAD
+    ua, ut, Fa, Ft = threshold_2d(0.0, 0.0, 0.6 * need, 0.8 * need, M, 2 * M, 1e-4, N_LOAD,
+                                  MU_S, MU_K, 0.01, 0.0, 0.0, 0.0, 0.0, fs, 0)
+    assert (ua, ut) == (0.0, 0.0) and math.hypot(Fa, Ft) == pytest.approx(need, rel=1e-12)
+    # above mu_s N it slides at the static level along the needed force
+    ua, ut, Fa, Ft = threshold_2d(0.0, 0.0, 3.0 * need, 0.0, M, 2 * M, 1e-4, N_LOAD, MU_S,
+                                  MU_K, 0.01, 0.0, 0.0, 0.0, 0.0, fs, 0)
+    assert ua > 0.0 and Fa == pytest.approx(MU_S * N_LOAD, rel=1e-12) and Ft == 0.0
     # pure axial: the 2-D law equals the 1-D one
     fs1 = np.zeros((1, N_FRICTION_STATES))
     u1, F1 = threshold_1d(0.02, 1.0, M, 1e-4, N_LOAD, MU_S, MU_K, 0.01, 0.0, 0.0, fs1, 0,
