@@ -75,22 +75,10 @@ def test_fixed_step_and_lsoda_agree_while_sliding(law):
     Stribeck curve at 0.05 m/s adds 0.01-0.03 % to mu_k there, the threshold law is at
     mu_k above 0.01 m/s). Means of the last second within 2 %, as for the element
     (measured there 0.45 % bit speed, 0.08 % surface torque)."""
-    from drillsim import layout as L
-
     text = tl.JWELL.replace("friction: {static: 0.30, kinetic: 0.25}",
                             "friction: {static: 0.30, kinetic: 0.25" + JWELL_LAWS[law] + "}")
     assert JWELL_LAWS[law] in text
-    fixed, smooth, _solver = tl._both(tl._model(text), 3.0)
-    late = fixed.time > 2.0
-    assert np.max(fixed.onode[L.ON_NORMAL][late]) > 0  # there is wall contact ...
-    assert not fixed.onode[L.ON_STUCK][late].any()  # ... and it slides
-    for ch in (L.O_BIT_OMEGA, L.O_SURF_TORQUE, L.O_HOOKLOAD):
-        a = fixed.out[ch][late].mean()
-        b = smooth.out[ch][late].mean()
-        assert abs(a - b) <= 0.02 * abs(a), (ch, a, b)
-    a = fixed.onode[L.ON_FRICTION_TORQUE][late].sum(axis=1).mean()
-    b = smooth.onode[L.ON_FRICTION_TORQUE][late].sum(axis=1).mean()
-    assert abs(a - b) <= 0.02 * abs(a)
+    tl.assert_sliding_agreement(text)
 
 
 def test_stribeck_wall_torque_follows_the_curve_at_each_contacts_speed(tmp_path):

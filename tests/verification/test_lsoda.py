@@ -301,8 +301,16 @@ def test_fixed_and_lsoda_agree_on_sliding_friction():
     """J-well rotating at 60 rpm: after the ramp every contact slides (nothing sticks in
     the fixed step), so the kinetic friction of both models is mu_k N; means of the last
     second within 2 % (measured 0.45 % bit speed, 0.08 % surface torque)."""
-    model = _model(JWELL)
-    fixed, smooth, _solver = _both(model, 3.0)
+    fixed, smooth = assert_sliding_agreement(JWELL)
+    assert not smooth.onode[L.ON_STUCK].any()
+
+
+def assert_sliding_agreement(text: str):
+    """The J-well rotating at 60 rpm (JWELL or a variant): after the ramp there is wall
+    contact and nothing sticks in the fixed step; bit speed, surface torque, hookload and
+    the summed friction torque of both paths agree within 2 % over the last second.
+    Returns the (fixed, lsoda) chunks."""
+    fixed, smooth, _solver = _both(_model(text), 3.0)
     late = fixed.time > 2.0
     assert np.max(fixed.onode[L.ON_NORMAL][late]) > 0  # there is wall contact ...
     assert not fixed.onode[L.ON_STUCK][late].any()  # ... and it slides
@@ -314,7 +322,7 @@ def test_fixed_and_lsoda_agree_on_sliding_friction():
     a = fixed.onode[L.ON_FRICTION_TORQUE][late].sum(axis=1).mean()
     b = smooth.onode[L.ON_FRICTION_TORQUE][late].sum(axis=1).mean()
     assert abs(a - b) <= 0.02 * abs(a)
-    assert not smooth.onode[L.ON_STUCK].any()
+    return fixed, smooth
 
 
 def test_lsoda_energy_accumulators_balance():
