@@ -3,6 +3,7 @@
 
     python scripts/run_studies.py agitator_sliding     # paper section 8
     python scripts/run_studies.py stick_slip_map       # the 2012 stick-slip finding
+    python scripts/run_studies.py offbottom_stick_slip # threshold law, rotating off bottom
     python scripts/run_studies.py all [--workers 2]
 
 Each study runs through `drillsim sweep` (drillsim.sweep: resumable, so a rerun only
@@ -185,7 +186,218 @@ def stick_slip_report(summary: Path) -> None:
     (DOCS / "stick_slip_map.md").write_text("\n".join(lines) + "\n")
 
 
-REPORTS = {"agitator_sliding": agitator_report, "stick_slip_map": stick_slip_report}
+# --------------------------------------------------------------------------- off bottom
+OFFBOTTOM_STATIC = (0.24, 0.30)  # static friction of the cased and open section (base plan)
+OFFBOTTOM_KINETIC_KEYS = ("wellbore.0.friction.kinetic", "wellbore.1.friction.kinetic")
+STICK_SLIP_SEVERITY = 0.5  # above it a case counts as stick-slipping (period reported)
+
+
+def kinetic_static_ratio(row: dict) -> float:
+    """kinetic / static of a case; the same in both sections by construction."""
+    ratios = [float(row[key]) / static
+              for key, static in zip(OFFBOTTOM_KINETIC_KEYS, OFFBOTTOM_STATIC)]
+    if abs(ratios[0] - ratios[1]) > 1e-9:
+        raise ValueError(f"case {row['case']}: the sections' ratios differ: {ratios}")
+    return round(ratios[1], 6)
+
+
+def stick_slip_period(run_file: Path) -> float:
+    """Period of the bit-speed cycle over the summary window (the last half), s: the mean
+    time between the upward crossings of the mid speed (min + max) / 2, a crossing
+    counted only after the speed fell below the lower quarter of its range (hysteresis,
+    so that ripple near the mid speed is not a cycle). NaN with fewer than two."""
+    import h5py
+    import numpy as np
+
+    with h5py.File(run_file, "r") as f:
+        t = f["time"][:]
+        omega = f["bit/angular_velocity"][:]
+    window = t >= 0.5 * t[-1] - 1e-12
+    t, omega = t[window], omega[window]
+    low, high = float(np.min(omega)), float(np.max(omega))
+    mid, rearm = 0.5 * (low + high), low + 0.25 * (high - low)
+    crossings, armed = [], False
+    for time, speed in zip(t, omega):
+        if speed < rearm:
+            armed = True
+        elif armed and speed > mid:
+            crossings.append(float(time))
+            armed = False
+    if len(crossings) < 2:
+        return math.nan
+    return (crossings[-1] - crossings[0]) / (len(crossings) - 1)
+
+
+def offbottom_rows(summary: Path) -> dict:
+    """{(surface rpm, kinetic/static ratio): the row of summary.csv, with the period}."""
+    grid = {}
+    for r in read_rows(summary):
+        r = dict(r)
+        severity = value(r, "stick_slip_severity")
+        r["period"] = (stick_slip_period(summary.parent / f"{r['case']}.h5")
+                       if severity > STICK_SLIP_SEVERITY else math.nan)
+        grid[(float(r["operation.surface_rpm"]), kinetic_static_ratio(r))] = r
+    return grid
+
+
+def offbottom_line(rpm: float, ratio: float, r: dict, law: str = "threshold") -> str:
+    """One row of the markdown table (the test reads these back)."""
+    period = "-" if math.isnan(r["period"]) else f"{r['period']:.2f}"
+    return (f"| {law} | {rpm:g} | {ratio:.1f} | {value(r, 'stick_slip_severity'):.2f} | "
+            f"{value(r, 'bit_stuck_fraction'):.2f} | {value(r, 'bit_rpm_min'):.1f}-"
+            f"{value(r, 'bit_rpm_max'):.1f} | {period} | "
+            f"{value(r, 'surface_torque_mean') / 1e3:.2f} |")
+
+
+def offbottom_report(summary: Path, element_summary: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    grid = offbottom_rows(summary)
+    element = offbottom_rows(element_summary)
+    rpms = sorted({k[0] for k in grid})
+    ratios = sorted({k[1] for k in grid})
+    panels = [("stick_slip_severity", "stick-slip severity\n(max - min) / (2 mean) of bit speed",
+               0.0, 3.0), ("bit_stuck_fraction", "fraction of time the bit is stuck", 0.0, 1.0)]
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2), constrained_layout=True)
+    for ax, (key, label, vmin, vmax) in zip(axes, panels):
+        cells = np.array([[value(grid[(rpm, q)], key) for rpm in rpms] for q in ratios])
+        im = ax.imshow(cells, origin="lower", aspect="auto", cmap="magma_r", vmin=vmin,
+                       vmax=vmax)
+        for i in range(len(ratios)):
+            for j in range(len(rpms)):
+                ax.text(j, i, f"{cells[i, j]:.2f}", ha="center", va="center", fontsize=8,
+                        color="white" if cells[i, j] > 0.55 * vmax else "black")
+        ax.set_xticks(range(len(rpms)), [f"{rpm:g}" for rpm in rpms])
+        ax.set_yticks(range(len(ratios)), [f"{q:.1f}" for q in ratios])
+        ax.set_xlabel("surface speed (rpm)")
+        ax.set_ylabel("kinetic / static friction")
+        fig.colorbar(im, ax=ax, label=label)
+    fig.suptitle("Rotating off bottom, threshold friction law (v_t = 0.12 m/s): "
+                 "last 45 s of 90 s")
+    DOCS.mkdir(parents=True, exist_ok=True)
+    fig.savefig(DOCS / "offbottom_stick_slip.png", dpi=110)
+    plt.close(fig)
+
+    lines = [
+        "# Off-bottom stick-slip map: surface rpm x kinetic/static friction, threshold law",
+        "",
+        "Produced by `python scripts/run_studies.py offbottom_stick_slip` from "
+        "`configs/studies/offbottom_stick_slip.yaml` (and, for the element-law contrast, "
+        "`offbottom_stick_slip_element.yaml`): the shipped rotary horizontal well "
+        "(`configs/horizontal_well_rotary.yaml`, PDC bit, no motor) rotating off bottom "
+        "(`operation.mode: rotating_off_bottom`, PI top drive), 90 s with a 5 s ramp, "
+        "metrics over the last 45 s. Both wellbore sections use `friction.law: threshold` "
+        "with `threshold_speed` 0.12 m/s: the 1.5 rad/s low-speed band of Aarsnes & Shor "
+        "(2018) at the 6.25 in tool-joint contact radius (0.079 m), i.e. 14.4 rpm of the "
+        "string. Static friction stays 0.24 cased / 0.30 open; kinetic = ratio x static in "
+        "both sections.",
+        "",
+        "Columns: severity (max - min) / (2 mean) of the bit speed; bit stuck fraction: "
+        "time share with the bit slower than the stuck speed of the Yigit bit law "
+        "(0.54 rad/s, 5.2 rpm; the summary's `bit_stuck_fraction`); period: mean time "
+        "between upward crossings of the mid bit speed, given where severity > {STICK_SLIP_SEVERITY}; "
+        "surface torque: mean.",
+        "",
+        "![off-bottom stick-slip map](offbottom_stick_slip.png)",
+        "",
+        "| law | rpm | kinetic/static | severity | bit stuck fraction | bit rpm min-max | "
+        "period (s) | surface torque (kN m) |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for q in ratios:
+        for rpm in rpms:
+            lines.append(offbottom_line(rpm, q, grid[(rpm, q)]))
+    for (rpm, q), r in sorted(element.items()):
+        lines.append(offbottom_line(rpm, q, r, law="element"))
+    lines += ["", "## Reading", "", *offbottom_reading(grid, element, rpms, ratios)]
+    (DOCS / "offbottom_stick_slip.md").write_text("\n".join(lines) + "\n")
+
+
+def offbottom_reading(grid: dict, element: dict, rpms: list, ratios: list) -> list[str]:
+    """The reading of the map; every number in it comes from the runs."""
+    band_edge_rpm = 0.12 / (0.5 * 6.25 * 0.0254) * 60 / (2 * math.pi)  # v_t at the joints
+
+    def sticks(r):
+        return value(r, "stick_slip_severity") > STICK_SLIP_SEVERITY
+
+    def bit_sticks(r):
+        return value(r, "bit_stuck_fraction") > 0.1
+
+    highest = {q: max((rpm for rpm in rpms if sticks(grid[(rpm, q)])), default=None)
+               for q in ratios}
+    lowest_steady = min((rpm for rpm in rpms
+                         if all(not sticks(grid[(x, q)]) for x in rpms if x >= rpm
+                                for q in ratios)), default=None)
+    steady_severity = max(value(grid[(rpm, q)], "stick_slip_severity")
+                          for rpm in rpms if lowest_steady is not None and rpm >= lowest_steady
+                          for q in ratios)
+    reach = "; ".join(f"{q:.1f}: {'none' if highest[q] is None else f'up to {highest[q]:g} rpm'}"
+                      for q in ratios)
+    stuck_ratios = [q for q in ratios if any(bit_sticks(grid[(rpm, q)]) for rpm in rpms)]
+    lines = [
+        f"- Where: unsteady rotation (severity > {STICK_SLIP_SEVERITY}) by kinetic/static "
+        f"ratio: {reach}. From {lowest_steady:g} rpm up every case rotates steadily "
+        "after one break-off and a ring-down of the torsional wave (severity at most "
+        f"{steady_severity:.2f}), as the element law does (below). The band edge v_t is "
+        f"{band_edge_rpm:.1f} rpm of the string at the tool joints, so stick-slip off "
+        f"bottom is confined to surface speeds below {lowest_steady:g} rpm, "
+        f"{lowest_steady / band_edge_rpm:.1f} times the band edge: the "
+        "string has to come back into the band to stick again, and the torsional "
+        "overshoot after a slip reaches it only at low mean speed.",
+        "- The bit sticks (stuck fraction > 0.1) at ratios "
+        + ", ".join(f"{q:.1f}" for q in stuck_ratios)
+        + "; at ratio 0.9 the 15 rpm case oscillates "
+        f"({value(grid[(15.0, 0.9)], 'bit_rpm_min'):.1f}-"
+        f"{value(grid[(15.0, 0.9)], 'bit_rpm_max'):.1f} rpm, period "
+        f"{grid[(15.0, 0.9)]['period']:.2f} s) without the bit stopping; at ratio 1.0 "
+        "(no drop from static to kinetic friction) nothing sticks after the break-off.",
+    ]
+    for rpm in rpms:
+        cycling = [q for q in ratios if bit_sticks(grid[(rpm, q)])]
+        if len(cycling) >= 2:
+            lines.append(
+                f"- Ratio trend at {rpm:g} rpm: as the ratio rises "
+                + ", ".join(f"{q:.1f}" for q in cycling) + ", the peak bit speed falls "
+                + ", ".join(f"{value(grid[(rpm, q)], 'bit_rpm_max'):.0f}" for q in cycling)
+                + " rpm and the period shortens "
+                + ", ".join(f"{grid[(rpm, q)]['period']:.1f}" for q in cycling) + " s.")
+    for q in ratios:
+        cycling = [rpm for rpm in rpms if bit_sticks(grid[(rpm, q)])]
+        if len(cycling) >= 2:
+            lines.append(
+                f"- Speed trend at ratio {q:.1f}: at "
+                + ", ".join(f"{rpm:g}" for rpm in cycling) + " rpm the period is "
+                + ", ".join(f"{grid[(rpm, q)]['period']:.1f}" for rpm in cycling) + " s.")
+            break
+    for (rpm, q), r in sorted(element.items()):
+        lines.append(
+            f"- Element law at {rpm:g} rpm, ratio {q:.1f}: severity "
+            f"{value(r, 'stick_slip_severity'):.2f}, bit stuck fraction "
+            f"{value(r, 'bit_stuck_fraction'):.2f} (threshold law: "
+            f"{value(grid[(rpm, q)], 'stick_slip_severity'):.2f}, "
+            f"{value(grid[(rpm, q)], 'bit_stuck_fraction'):.2f}).")
+    lines += [
+        "- Against the peer (Aarsnes & Shor 2018: off-bottom stick-slip persists for any "
+        "kinetic/static ratio below 1 with their wide low-speed band): the same switch "
+        "reproduces it qualitatively, stick-slip needs a drop (ratio < 1) and deepens as "
+        "the drop grows, but in this well only at the lowest surface speeds, and at ratio "
+        "0.9 only as an oscillation without the bit stopping. The period grows as the "
+        "surface speed falls and as the drop grows (a longer wind-up to break the larger "
+        "static excess at a slower rate), and the slip's peak bit speed grows with the "
+        "drop; we compared these directions only, not the peer's numbers.",
+    ]
+    return lines
+
+
+
+REPORTS = {"agitator_sliding": agitator_report, "stick_slip_map": stick_slip_report,
+           "offbottom_stick_slip": offbottom_report}
+# studies run with a report's own study and handed to it after its summary
+COMPANIONS = {"offbottom_stick_slip": ("offbottom_stick_slip_element",)}
 
 
 def main() -> None:
@@ -196,7 +408,8 @@ def main() -> None:
     names = list(REPORTS) if args.study == "all" else [args.study]
     for name in names:
         summary = run(name, args.workers)
-        REPORTS[name](summary)
+        companions = [run(other, args.workers) for other in COMPANIONS.get(name, ())]
+        REPORTS[name](summary, *companions)
         print(f"wrote {DOCS / (name + '.md')} and {DOCS / (name + '.png')}")
 
 
