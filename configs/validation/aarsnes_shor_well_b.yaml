@@ -11,14 +11,14 @@ description: >
   was chosen to give the same torsional dynamics. Peer metrics:
   docs/validation/data/aarsnes_shor_well_b_peer.json; comparison:
   scripts/validation/compare_well_b.py.
-  Not matched (drillsim's element law): their friction is at the static level mu below
-  o_thres = 1.5 rad/s and at fRat mu above; drillsim's element slides at mu_k from the
-  break-away on. Their "narrowed band" run (o_thres 0.01 rad/s) is the like-for-like case.
-  Result (compare_well_b.py --transient, 10-70 s): against that run the bit speed agrees
-  within 0.46 rpm rms (1.7 max), cycle periods 8.42-8.76 s within 0.01 s, torque swing
-  within 0.11 kN m, the torque 0.44 kN m higher (damping, below); both then settle to
-  steady rotation. Their shipped case (full stick-slip, 10.0 s, bit 0-122 rpm) needs
-  their threshold law: with the element law this plan settles too.
+  Their friction law (static level mu below o_thres = 1.5 rad/s, holding the cell when
+  the torque needed is within mu N r; kinetic level fRat mu above) is drillsim's
+  `threshold` law with threshold_speed = 1.5 rad/s x the contact radius of each section.
+  Result (docs/validation/aarsnes_shor_well_b.md, scripts/validation/run_well_b.py):
+  full stick-slip as theirs, period 10.22 s against 10.00, surface torque 6.81-25.34
+  against 6.19-24.60 kN m, bit 0-128.7 against 0-121.8 rpm, stuck 0.401 against 0.428;
+  with the band narrowed to 0.01 rad/s both settle to steady rotation, as does this
+  plan with the laws removed (drillsim's element law).
 
 # Their inclination is interp1(MD_prof = [0 500 1600 4000], inc_prof = [0 0 60 60]):
 # vertical to 500 m, a build linear in MD to 60 deg at 1600 m, then 60 deg. Their wall
