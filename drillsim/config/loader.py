@@ -269,6 +269,21 @@ def load_plan_text(
     )
 
 
+def read_input_file(path: Path, kind: str, source: str) -> str:
+    """The UTF-8 text of a plan or study file; ConfigError (exit code 2) saying what is
+    wrong: not found, a folder, not UTF-8, or unreadable. `kind`: "plan", "study"."""
+    try:
+        return path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise ConfigError(f"{kind} file not found: {path.resolve()}", source) from None
+    except IsADirectoryError:
+        raise ConfigError(f"{path.resolve()} is a folder, not a {kind} file", source) from None
+    except UnicodeDecodeError as exc:
+        raise ConfigError(f"the {kind} file is not UTF-8 text: {exc}", source) from None
+    except OSError as exc:
+        raise ConfigError(f"cannot read the {kind} file: {exc}", source) from None
+
+
 def load_plan(path: Path | str, overrides: Sequence[str] = ()) -> LoadedPlan:
     """Load and validate the well plan at `path`, with ``PATH=VALUE`` overrides applied.
 
@@ -278,16 +293,7 @@ def load_plan(path: Path | str, overrides: Sequence[str] = ()) -> LoadedPlan:
     """
     given = Path(path).expanduser()
     source = str(path)
-    try:
-        text = given.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise ConfigError(f"plan file not found: {given.resolve()}", source) from None
-    except IsADirectoryError:
-        raise ConfigError(f"{given.resolve()} is a folder, not a plan file", source) from None
-    except UnicodeDecodeError as exc:
-        raise ConfigError(f"the plan file is not UTF-8 text: {exc}", source) from None
-    except OSError as exc:
-        raise ConfigError(f"cannot read the plan file: {exc}", source) from None
+    text = read_input_file(given, "plan", source)
     absolute = given.resolve()
     loaded = load_plan_text(text, absolute.parent, source, overrides)
     loaded.path = absolute

@@ -74,18 +74,12 @@ def study_problem(positions, where: tuple, message: str) -> Problem:
 def load_study(path: Path | str, output: Path | str | None = None) -> Study:
     """Read and check a study file; `output` (relative to the current folder) replaces
     the file's ``output:``. Raises ConfigError (exit code 2) listing every problem."""
+    from drillsim.config.loader import read_input_file
     from drillsim.config.yamlpos import parse_yaml
 
     path = Path(path).expanduser()
     source = str(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise ConfigError(f"study file not found: {path.resolve()}", source) from None
-    except IsADirectoryError:
-        raise ConfigError(f"{path.resolve()} is a folder, not a study file", source) from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ConfigError(f"cannot read the study file: {exc}", source) from None
+    text = read_input_file(path, "study", source)
     data, positions, problems = parse_yaml(text, source)
     folder = path.resolve().parent
     if not isinstance(data, dict):
