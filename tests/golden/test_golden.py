@@ -24,7 +24,10 @@ def test_golden_output_is_unchanged(name, tmp_path):
     assert result.complete
     expected = datasets(reference)
     got = datasets(tmp_path / "run.h5")
-    assert sorted(got) == sorted(expected)
+    # every golden dataset must still be written; a dataset that a later version adds
+    # (a new output channel) changes no existing result and is not compared
+    missing = sorted(set(expected) - set(got))
+    assert not missing, f"{name}: datasets no longer written: {missing}"
     for key, want in expected.items():
         have = got[key]
         assert have.shape == want.shape, f"{name}:{key} shape {have.shape} != {want.shape}"
