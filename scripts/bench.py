@@ -15,7 +15,13 @@ delay from SIGINT to the exit of a running `drillsim run`, and the peak memory o
 Friction laws (issue 11): the 30 m example drilling with the open hole on the
 `stribeck` and the `threshold` law, against the same run with the element.
 
+Side by side (issue 16): `--against REV` exports the git revision REV to a temporary
+folder and runs the speed cases on it and on this tree, interleaved in one invocation
+(best of `--repeats`), with the same plan files (this tree's), each tree with its own
+numba cache, and prints the ratio this/REV.
+
 Usage:  python scripts/bench.py [--duration 20] [--json] [--section all|speed|responsiveness|laws]
+        python scripts/bench.py --against REV [--repeats 3] [--duration 20]
 Each timed simulation runs in its own process (single core: NUMBA_NUM_THREADS=1).
 """
 
@@ -59,6 +65,7 @@ print(json.dumps({
     "realtime_factor": result.realtime_factor,
     "steps_per_s": result.simulated_time / result.dt / result.wall_time,
     "node_updates_per_s": result.simulated_time / result.dt / result.wall_time * result.n_nodes,
+    "ns_per_node_step": 1e9 * result.wall_time * result.dt / (result.simulated_time * result.n_nodes),
     "first_call_s": t_compiled - t_load, "import_and_load_s": t_load - t0,
     "peak_memory_mb": peak,
     "energy_relative_residual": result.energy["relative_residual"],
@@ -181,8 +188,15 @@ def main() -> None:
     parser.add_argument("--section", choices=("all", "speed", "responsiveness", "laws"),
                         default="all",
                         help="which figures to measure")
+    parser.add_argument("--against", metavar="REV",
+                        help="also run the speed cases on git revision REV, side by side")
+    parser.add_argument("--repeats", type=int, default=3,
+                        help="with --against: interleaved repeats, the best of each counts")
     args = parser.parse_args()
     env = dict(os.environ, NUMBA_NUM_THREADS="1")
+    if args.against:
+        side_by_side(args.against, env, args.duration, args.repeats, args.json)
+        return
     results: dict = {"machine": machine(), "duration": args.duration}
     if args.section in ("all", "responsiveness"):
         with tempfile.TemporaryDirectory() as tmp:
@@ -223,13 +237,13 @@ def main() -> None:
     print(f"numba compile of the run kernels: cold {results['compile_cold_s']:.1f} s, "
           f"cached {results['compile_cached_s']:.2f} s")
     print(f"{'case':<34}{'nodes':>6}{'dt ms':>8}{'RT x':>8}{'steps/s':>10}"
-          f"{'node-upd/s':>12}{'mem MB':>8}{'E res':>9}")
+          f"{'ns/node-step':>13}{'mem MB':>8}{'E res':>9}")
     for seg in ("30", "10"):
         for mode in ("rotating_off_bottom", "drilling"):
             r = results[f"seg{seg}_{mode}"]
             print(f"{seg + ' m segments, ' + mode:<34}{r['nodes']:>6}{r['dt'] * 1e3:>8.3f}"
                   f"{r['realtime_factor']:>8.0f}{r['steps_per_s']:>10.0f}"
-                  f"{r['node_updates_per_s']:>12.3g}{r['peak_memory_mb']:>8.0f}"
+                  f"{r['ns_per_node_step']:>13.1f}{r['peak_memory_mb']:>8.0f}"
                   f"{r['energy_relative_residual']:>9.1e}")
     print(f"CLI from a fresh process: validate {results['cli_validate_s']:.2f} s, "
           f"torque-drag {results['cli_torque_drag_s']:.2f} s, run of 1 s "
@@ -239,6 +253,68 @@ def main() -> None:
         _print_responsiveness(results, False, header=False)
     if "laws" in results:
         _print_laws(results, False, header=False)
+
+
+SPEED_CASES = [("30", "rotating_off_bottom"), ("30", "drilling"),
+               ("10", "rotating_off_bottom"), ("10", "drilling")]
+
+
+def export_revision(rev: str, into: Path) -> Path:
+    """`git archive REV` of this repository unpacked into `into`/REV: a clean tree of
+    that revision, nothing of the working copy."""
+    tree = into / "rev"
+    tree.mkdir()
+    archive = subprocess.run(["git", "-C", str(ROOT), "archive", "--format=tar", rev],
+                             capture_output=True, check=False)
+    if archive.returncode != 0:
+        raise SystemExit(f"git archive {rev} failed: {archive.stderr.decode().strip()}")
+    subprocess.run(["tar", "-x", "-C", str(tree)], input=archive.stdout, check=True)
+    return tree
+
+
+def side_by_side(rev: str, env: dict, duration: float, repeats: int, as_json: bool) -> None:
+    """The speed cases on this tree and on REV, interleaved, best of `repeats` each."""
+    label = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", rev],
+                           capture_output=True, text=True, check=False).stdout.strip() or rev
+    with tempfile.TemporaryDirectory() as tmp:
+        tmp_path = Path(tmp)
+        other = export_revision(rev, tmp_path)
+        trees = {"this": ROOT, label: other}
+        envs = {}
+        for name, tree in trees.items():
+            # each tree imports its own package and keeps its own kernel cache
+            envs[name] = dict(env, PYTHONPATH=str(tree),
+                              NUMBA_CACHE_DIR=str(tmp_path / f"numba-{name}"))
+        out = str(tmp_path / "bench.h5")
+        best: dict = {}
+        for name in trees:  # compile once per tree, outside the timing
+            run_py(RUN_ONE, str(PLAN), "30", "0.05", out, "drilling", env=envs[name])
+        for _ in range(repeats):
+            for seg, mode in SPEED_CASES:
+                for name in trees:
+                    r = json.loads(run_py(RUN_ONE, str(PLAN), seg, str(duration), out, mode,
+                                          env=envs[name]))
+                    key = (seg, mode, name)
+                    if key not in best or r["steps_per_s"] > best[key]["steps_per_s"]:
+                        best[key] = r
+    rows = []
+    for seg, mode in SPEED_CASES:
+        this, that = best[(seg, mode, "this")], best[(seg, mode, label)]
+        rows.append({"case": f"{seg} m segments, {mode}", "nodes": this["nodes"],
+                     "this_realtime_factor": this["realtime_factor"],
+                     f"{label}_realtime_factor": that["realtime_factor"],
+                     "this_dt": this["dt"], f"{label}_dt": that["dt"],
+                     "speedup": this["realtime_factor"] / that["realtime_factor"]})
+    if as_json:
+        print(json.dumps({"machine": machine(), "against": label, "duration": duration,
+                          "repeats": repeats, "cases": rows}, indent=2))
+        return
+    print(f"machine: {machine()}; this tree against {label}, {duration:g} s simulated, "
+          f"best of {repeats}")
+    print(f"{'case':<34}{'nodes':>6}{'RT x this':>11}{'RT x ' + label:>14}{'ratio':>8}")
+    for row in rows:
+        print(f"{row['case']:<34}{row['nodes']:>6}{row['this_realtime_factor']:>11.0f}"
+              f"{row[f'{label}_realtime_factor']:>14.0f}{row['speedup']:>8.2f}")
 
 
 LAW_OVERRIDES = {
