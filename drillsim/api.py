@@ -333,7 +333,7 @@ def tune_friction(plan: PlanLike, field_file: Path | str,
                   overrides: Sequence[str] | None = None, *,
                   columns: Sequence[str] | None = None,
                   mu_cased: str | float = "fit", mu_open: str | float = "fit",
-                  block_weight: str | float = "fit",
+                  block_weight: str | float = "auto",
                   bit_torque_coefficient: str | float = "fit",
                   torque_offset: str | float = "auto",
                   depth_range: str | Sequence[float] | None = None,
@@ -343,7 +343,9 @@ def tune_friction(plan: PlanLike, field_file: Path | str,
                   loss: str = "huber",
                   sigma: Sequence[str] | dict[str, float | str] | None = None,
                   segment_length: float | None = None, confirm: bool = False,
-                  confirm_depths: int = 3, plot: Path | str | None = None) -> dict:
+                  confirm_depths: int = 3, plot: Path | str | None = None,
+                  trips: str | Sequence[int] | None = None,
+                  min_trip_span: float | None = None) -> dict:
     """Fit the friction factors and nuisance parameters to field data (PRODUCT.md
     `drillsim tune-friction`, MODEL.md 8); return the `--json` report (SI units).
 
@@ -355,6 +357,11 @@ def tune_friction(plan: PlanLike, field_file: Path | str,
     figure to write (report["plot"]). The report's warnings, notes and converged /
     message say what a reader should know. FieldDataError / ConfigError (exit code 2)
     for unusable input.
+
+    A field file with a `time` column is a rig time log (drillsim.tuning.trips_workflow):
+    the trips are found in it, `block_weight` is 'auto' or 'slips' (from the in-slips
+    samples), 'fit' (one per trip) or a force, `trips` picks trips by number ('1,2,4')
+    and `min_trip_span` (m) is the shortest trip kept.
     """
     from drillsim import tuning
     from drillsim.fielddata import read_field_data
@@ -372,10 +379,12 @@ def tune_friction(plan: PlanLike, field_file: Path | str,
     except UnitParseError as exc:
         raise FieldDataError(f"--min-wob {min_wob!r}: {exc}") from None
     _check_plot_folder(plot)
+    block_text = block_weight.strip().lower() if isinstance(block_weight, str) else None
     options = tuning.FitOptions(
         mu_cased=_fit_or_friction_factor(mu_cased, "mu-cased", True),
         mu_open=_fit_or_friction_factor(mu_open, "mu-open", False),
-        block_weight=_fit_or_force(block_weight, "block-weight"),
+        block_weight=_fit_or_force("fit" if block_text in ("auto", "slips") else block_weight,
+                                   "block-weight"),
         bit_torque_coefficient=_fit_or_coefficient(bit_torque_coefficient),
         torque_offset=_torque_offset(torque_offset),
         loss=loss, sigma=_sigma(sigma or []))
@@ -388,6 +397,12 @@ def tune_friction(plan: PlanLike, field_file: Path | str,
     except ValueError as exc:
         raise ConfigError([Problem("trajectory", str(exc))], str(loaded.path)) from None
     data = read_field_data(field_file, list(columns or []))
+    if tuning.is_time_log(data):  # a rig time log: the trips in it (tuning.trips_workflow)
+        return _tune_time_log(loaded, trajectory, data, options.block_weight, block_text,
+                              trips, min_trip_span, segment_length, plot)
+    if block_text == "slips":
+        raise FieldDataError("--block-weight slips needs a time log (a file with a time "
+                             "column); use 'fit' or a force")
     outcome = tuning.tune(
         loaded.plan, trajectory, data, options,
         depth_range=_depth_range(depth_range, "--depth-range"),
@@ -398,6 +413,30 @@ def tune_friction(plan: PlanLike, field_file: Path | str,
     if confirm:
         report["confirm"] = tuning.confirm(outcome, confirm_depths)
     written = tuning.plot(outcome, plot) if plot is not None else None
+    report["plot"] = None if written is None else str(written)
+    report["plan"] = str(loaded.path)
+    report["field_data"] = str(data.path)
+    report["columns"] = {k: {"header": s.header, "unit": s.unit}
+                         for k, s in data.columns.items()}
+    return report
+
+
+def _tune_time_log(loaded, trajectory, data, block_value, block_text, trips, min_trip_span,
+                   segment_length, plot) -> dict:
+    """tune_friction on a rig time log: the report of drillsim.tuning.trips_workflow."""
+    from drillsim.tuning import timelog, trips_plot, trips_workflow
+
+    block = {"auto": "slips", "slips": "slips", "fit": "fit"}.get(block_text, block_value)
+    options = timelog.TripOptions()
+    if min_trip_span is not None:
+        if not min_trip_span > 0:
+            raise FieldDataError("--min-trip-span must be > 0 m")
+        options.min_trip_span = float(min_trip_span)
+    outcome = trips_workflow.tune_time_log(loaded.plan, trajectory, data, block=block,
+                                           trips=trips, trip_options=options,
+                                           segment_length=segment_length)
+    report = trips_workflow.time_log_report(outcome)
+    written = trips_plot.plot_time_log(outcome, plot) if plot is not None else None
     report["plot"] = None if written is None else str(written)
     report["plan"] = str(loaded.path)
     report["field_data"] = str(data.path)

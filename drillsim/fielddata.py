@@ -46,7 +46,16 @@ CANONICAL: dict[str, str] = {
     "off_bottom_torque": "torque",
     "bit_diameter": "length",
     "mud_density": "density",
+    # time logs (tripping): drillsim.tuning.timelog
+    "time": "time",
+    "block_position": "length",
+    "flow_rate": "flow_rate",
 }
+# other headers of the same channels in rig time logs (CSV and LAS), lower case
+HEADER_ALIASES = {"block_pos": "block_position", "blockcomp": "block_position",
+                  "flow_in": "flow_rate", "flowin": "flow_rate"}
+# a `time` column in one of these units holds ISO 8601 stamps (stored as s since 1970 UTC)
+ISO_TIME_UNITS = ("utc", "iso")
 DEPTH_NAMES = ("bit_depth", "md")  # bit_depth wins when both are present
 
 # the unit every kind is stored in
@@ -57,6 +66,8 @@ TARGET_UNIT = {
     "rotary_speed": "rpm",
     "speed": "m/s",
     "density": "kg/m**3",
+    "time": "s",
+    "flow_rate": "m**3/s",
 }
 KIND_WORDS = {
     "length": "a length",
@@ -65,6 +76,8 @@ KIND_WORDS = {
     "rotary_speed": "a rotary speed",
     "speed": "a speed",
     "density": "a density",
+    "time": "a time",
+    "flow_rate": "a flow rate",
 }
 
 # unit suffixes (lower case) -> pint unit, per kind
@@ -80,6 +93,10 @@ SUFFIXES: dict[str, dict[str, str]] = {
               "m_per_s": "m/s", "mph": "m/h", "fph": "ft/h"},
     "density": {"sg": "sg", "kg_per_m3": "kg/m**3", "kgm3": "kg/m**3", "ppg": "ppg",
                 "g_per_cm3": "g/cm**3"},
+    "time": {"s": "s", "min": "min", "h": "hour", "utc": "s", "iso": "s"},
+    "flow_rate": {"l_per_min": "L/min", "lpm": "L/min", "gpm": "gallon/minute",
+                  "m3_per_s": "m**3/s", "m3_per_min": "m**3/min", "m3_per_h": "m**3/hour",
+                  "bpm": "42*gallon/minute"},
 }
 # canonical names whose bare header carries an implied unit
 IMPLIED_UNIT = {"surface_rpm": "rpm"}
@@ -95,6 +112,8 @@ LAS_MNEMONICS = {
     "TORQ": "surface_torque", "TQ": "surface_torque",
     "RPM": "surface_rpm", "SRPM": "surface_rpm", "RPMA": "surface_rpm",
     "ROP": "rop", "ROPA": "rop",
+    "TIME": "time", "BLOCKCOMP": "block_position", "BPOS": "block_position",
+    "FLOWIN": "flow_rate", "TFLO": "flow_rate",
 }
 
 MISSING_TOKENS = {"", "na", "n/a", "nan", "null", "none", "-", "--", "-999.25", "-999.250"}
@@ -177,7 +196,8 @@ def unit_factor(unit: str, kind: str) -> float:
 def known_suffixes(kind: str) -> str:
     seen = []
     for name in ("m", "ft", "mm", "in", "N", "kN", "klbf", "lbf", "Nm", "kNm", "ftlbf",
-                 "kftlbf", "rpm", "m_per_h", "ft_per_h", "m_per_s", "sg", "kg_per_m3", "ppg"):
+                 "kftlbf", "rpm", "m_per_h", "ft_per_h", "m_per_s", "sg", "kg_per_m3", "ppg",
+                 "s", "min", "utc", "L_per_min", "gpm", "m3_per_s"):
         if name.lower() in SUFFIXES[kind]:
             seen.append(name)
     return ", ".join(seen)
@@ -185,8 +205,14 @@ def known_suffixes(kind: str) -> str:
 
 def _split_header(header: str) -> tuple[str, str | None] | None:
     """(canonical, suffix or None) when `header` is a canonical name with an optional
-    unit suffix; None when it names no canonical channel. Longest names match first."""
-    return split_unit_suffix(header, CANONICAL)
+    unit suffix; None when it names no canonical channel. Longest names match first.
+    Time-log headers of HEADER_ALIASES (``block_pos_m``, ``flow_in_L_per_min``) count."""
+    split = split_unit_suffix(header, CANONICAL)
+    if split is None:
+        alias = split_unit_suffix(header, HEADER_ALIASES)
+        if alias is not None:
+            return HEADER_ALIASES[alias[0]], alias[1]
+    return split
 
 
 # ------------------------------------------------------------------------------ mapping
@@ -305,7 +331,15 @@ def _resolve_columns(headers: list[str], maps: list[ColumnMap], path: Path,
     return found
 
 
-def _require_depth(found: dict, headers: list[str], path: Path, las_index: str | None = None):
+def _require_depth(found: dict, headers: list[str], path: Path, las_index: str | None = None,
+                   header_line: int | None = None):
+    if "block_position" in found and "bit_depth" not in found:
+        where = f" line {header_line}" if header_line else ""
+        raise FieldDataError(
+            f"{path}{where}: a block position ({found['block_position'][1].header!r}) without a "
+            "bit depth: a time log needs the bit depth of the pipe tally (bit_depth_m, or "
+            "--column bit_depth=HEADER:UNIT); the block position alone does not say where "
+            f"the bit is; columns found: {', '.join(headers)}")
     if any(name in found for name in DEPTH_NAMES):
         return
     if las_index is not None:
@@ -340,6 +374,30 @@ def _parse_cell(text: str, path: Path, line: int, header: str, null: float | Non
     if null is not None and value == null:
         return math.nan
     return value
+
+
+def is_iso_time(spec: ColumnSpec) -> bool:
+    """True for a `time` column of ISO 8601 stamps (unit suffix utc or iso)."""
+    return spec.canonical == "time" and spec.unit.strip().lower() in ISO_TIME_UNITS
+
+
+def _parse_iso_cell(text: str, path: Path, line: int, header: str) -> float:
+    """An ISO 8601 stamp -> s since 1970-01-01T00:00:00Z (a stamp without a zone is UTC)."""
+    from datetime import datetime, timezone
+
+    t = text.strip()
+    if t.lower() in MISSING_TOKENS:
+        return math.nan
+    try:
+        stamp = datetime.fromisoformat(t.replace("Z", "+00:00").replace("z", "+00:00"))
+    except ValueError:
+        raise FieldDataError(
+            f"{path} line {line}, column {header!r}: {t!r} is not an ISO 8601 time such as "
+            "2016-10-04T17:25:05Z; fix the value or map a time column in seconds with "
+            "--column time=HEADER:s") from None
+    if stamp.tzinfo is None:
+        stamp = stamp.replace(tzinfo=timezone.utc)
+    return stamp.timestamp()
 
 
 def _scaled(values: np.ndarray, spec: ColumnSpec, path: Path, lines: np.ndarray,
@@ -377,13 +435,14 @@ def read_csv(path: Path | str, columns: list[ColumnMap] | None = None) -> FieldD
         raise FieldDataError(f"{p} is empty: expected a header row and data rows")
     headers = table.header
     found = _resolve_columns(headers, list(columns or []), p)
-    _require_depth(found, headers, p)
+    _require_depth(found, headers, p, header_line=table.header_line)
     line_no = np.array([line for line, _ in table.rows], dtype=np.int64)
     values: dict[str, np.ndarray] = {}
     for name, (index, spec) in found.items():
         out = np.empty(len(table.rows))
+        parse = _parse_iso_cell if is_iso_time(spec) else _parse_cell
         for r, (line, cell) in enumerate(column(table, index)):
-            out[r] = _parse_cell(cell, p, line, spec.header)
+            out[r] = parse(cell, p, line, spec.header)
         values[name] = _scaled(out, spec, p, line_no)
     return FieldData(p, "csv", headers, {k: v[1] for k, v in found.items()}, values, line_no)
 

@@ -34,8 +34,11 @@ def tune_friction(
                                  help="'fit', 'same' (one factor for cased and open hole) "
                                       "or a value to hold."),
     mu_open: str = typer.Option("fit", "--mu-open", help="'fit' or a value to hold."),
-    block_weight: str = typer.Option("fit", "--block-weight",
-                                     help="'fit' or a value to hold, e.g. '350 kN'."),
+    block_weight: str = typer.Option(
+        "auto", "--block-weight",
+        help="'fit' or a value to hold, e.g. '350 kN'; time logs also 'slips' (from the "
+             "in-slips samples beside each pull; what 'auto' means for them), 'fit' is "
+             "then one block weight per trip. 'auto': 'fit' for other data."),
     bit_torque_coefficient: str = typer.Option(
         "fit", "--bit-torque-coefficient",
         help="Drilling logs: TOB = c WOB D_bit / 3; 'fit' or a value to hold."),
@@ -73,6 +76,12 @@ def tune_friction(
                                  help="Re-run the dynamic model at a few depths with the "
                                       "fitted friction and report the difference."),
     confirm_depths: int = typer.Option(3, "--confirm-depths", help="Depths for --confirm."),
+    trips: str | None = typer.Option(
+        None, "--trips", metavar="LIST",
+        help="Time logs: fit only these of the trips found, by number, e.g. 1,2,4,5."),
+    min_trip_span: float | None = typer.Option(
+        None, "--min-trip-span", help="Time logs: the shortest trip kept, m of bit depth "
+                                      "(default 100)."),
     plot: Path | None = typer.Option(None, "--plot", metavar="FIG.png",
                                         help="Write the broomstick / drilling-log figure."),
     as_json: bool = typer.Option(False, "--json", help="Print one JSON object (SI) on stdout."),
@@ -84,6 +93,8 @@ def tune_friction(
     Tripping data (broomstick): bit_depth_m with pick_up_hookload_kN, slack_off_hookload_kN, rotating_hookload_kN, off_bottom_torque_kNm.
 
     Drilling logs: md_m with hookload_kN, wob_kN, surface_torque_kNm, surface_rpm.
+
+    Rig time logs (tripping): time_utc (ISO 8601) or time_s with bit_depth_m, hookload_kN, and block_position_m, flow_rate_L_per_min, surface_rpm; the trips are found in the log, the string at each sample comes from the plan's string_changes.
 
     Other units: _klbf, _lbf, _N, _Nm, _ftlbf, _ft. Method and results: docs/friction_tuning.md.
 
@@ -99,7 +110,8 @@ def tune_friction(
             depth_range=depth_range, validate_range=validate_range, channels=channels,
             min_rpm=min_rpm, min_wob=min_wob, stale_run=stale_run, loss=loss,
             sigma=list(sigma or []), segment_length=segment_length, confirm=confirm,
-            confirm_depths=confirm_depths, plot=plot)
+            confirm_depths=confirm_depths, plot=plot, trips=trips,
+            min_trip_span=min_trip_span)
     for warning in report["warnings"]:
         err(f"warning: {warning}")
     for note in report["notes"]:
@@ -108,6 +120,10 @@ def tune_friction(
         err(f"warning: the fit did not converge: {report['message']}")
     if as_json:
         print_json(report)
+    elif report.get("kind") == "time log":
+        from drillsim.tuning.trips_workflow import format_time_log_report
+
+        typer.echo(format_time_log_report(report))
     else:
         typer.echo(format_report(report))
     if report["plot"] is not None:

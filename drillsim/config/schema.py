@@ -400,6 +400,63 @@ class Simulation(Strict):
         "several published models, for side-by-side comparisons")
 
 
+# --------------------------------------------------------------------------- string changes
+class StringChange(Strict):
+    """From `from_time` on (until the next change) the string in the hole is `string`
+    (top to bottom, ending with a bit or the lower end of the pipe, like `string`).
+    Used by tune-friction on time logs: the string at each sample. As on a rig, the top
+    component follows the bit depth (pipe run or pulled at the top); the components
+    below it are fixed, so a sample shallower than their length is not covered.
+    Samples before the first change use the plan's `string`."""
+
+    from_time: Annotated[Union[float, str], Field(
+        description="ISO 8601 time (e.g. 2016-10-05T00:15:00Z, UTC unless a zone is given) "
+        "or s on the log's time axis")]
+    string: list[Component] = Field(min_length=1)
+    description: str = ""
+
+    @field_validator("from_time", mode="before")
+    @classmethod
+    def _readable_time(cls, value):
+        import datetime as dt
+
+        if isinstance(value, dt.datetime):  # YAML reads an unquoted stamp as a datetime
+            if value.tzinfo is None:
+                value = value.replace(tzinfo=dt.timezone.utc)
+            return value.isoformat()
+        if isinstance(value, str):
+            from datetime import datetime
+
+            try:
+                datetime.fromisoformat(value.strip().replace("Z", "+00:00"))
+            except ValueError:
+                raise ValueError(f"from_time {value!r}: expected an ISO 8601 time such as "
+                                 "2016-10-05T00:15:00Z, or a number of s") from None
+        return value
+
+    @field_validator("string")
+    @classmethod
+    def _ends_with_one_bit(cls, value):
+        bits = [i for i, c in enumerate(value) if c.type == "bit"]
+        if bits != [len(value) - 1]:
+            raise ValueError("the string must end with exactly one bit (or a short 'bit' "
+                             "standing for the lower end of the pipe)")
+        return value
+
+
+def change_time(change: StringChange) -> float:
+    """`from_time` as s: an ISO stamp as s since 1970-01-01T00:00:00Z, a number as is."""
+    value = change.from_time
+    if isinstance(value, str):
+        from datetime import datetime, timezone
+
+        stamp = datetime.fromisoformat(value.strip().replace("Z", "+00:00"))
+        if stamp.tzinfo is None:
+            stamp = stamp.replace(tzinfo=timezone.utc)
+        return stamp.timestamp()
+    return float(value)
+
+
 class WellPlan(Strict):
     name: str = "unnamed well"
     description: str = ""
@@ -413,3 +470,17 @@ class WellPlan(Strict):
     rig: Rig = Rig()
     operation: Operation
     simulation: Simulation = Simulation()
+    string_changes: list[StringChange] | None = Field(
+        None, description="tune-friction time logs: the string in the hole from a time on "
+        "(StringChange); times must increase")
+
+    @field_validator("string_changes")
+    @classmethod
+    def _changes_in_time_order(cls, value):
+        if value:
+            times = [change_time(c) for c in value]
+            for i in range(1, len(times)):
+                if not times[i] > times[i - 1]:
+                    raise ValueError(f"string_changes.{i}.from_time must be later than "
+                                     f"string_changes.{i - 1}.from_time")
+        return value

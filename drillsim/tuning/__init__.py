@@ -32,6 +32,12 @@ Modules, one job each
 - `report`: `result_dict` (JSON), `yaml_snippet`, `set_overrides`, sanity notes.
 - `plots`: `plot`, the broomstick and drilling-log figures.
 - `confirmation`: `confirm`, the dynamic model at a few depths against the static one.
+- `timelog`: rig time logs: the trips in them (`find_trips`), tally resets, break-over,
+  the block weight from the in-slips samples.
+- `trips`: the string at each sample (`string_changes`), the trip model with a mass
+  scale, `fit_trips`, the adequacy terms (trip speed, hoisting drag offset).
+- `trips_workflow`: `tune_time_log`, its report and table; `trips_plot`: the time-based
+  broomstick.
 
 The numba kernels (`trip_tops`, `rotating_tops`) are in drillsim/kernels/broomstick.py.
 Every name below is importable from `drillsim.tuning` itself.
@@ -69,6 +75,7 @@ from drillsim.tuning.observations import (
 )
 from drillsim.tuning.plots import plot
 from drillsim.tuning.report import result_dict, sanity_notes, set_overrides, yaml_snippet
+from drillsim.tuning.timelog import is_time_log
 from drillsim.tuning.workflow import TuneOutcome, tune
 
 __all__ = [
@@ -78,6 +85,7 @@ __all__ = [
     "DepthSet", "FitOptions", "FitResult", "Fitter", "ForwardModel", "Observations",
     "Selection", "TuneOutcome",
     "bundle_at_depth", "channel_stats", "check_depths", "confirm", "huber_kappa",
+    "is_time_log",
     "parse_range", "plot", "result_dict", "sanity_notes", "select_observations",
     "set_overrides", "string_at_depth", "tune", "yaml_snippet",
 ]
