@@ -383,7 +383,7 @@ def is_iso_time(spec: ColumnSpec) -> bool:
 
 def _parse_iso_cell(text: str, path: Path, line: int, header: str) -> float:
     """An ISO 8601 stamp -> s since 1970-01-01T00:00:00Z (a stamp without a zone is UTC)."""
-    from datetime import datetime, timezone
+    from datetime import UTC, datetime
 
     t = text.strip()
     if t.lower() in MISSING_TOKENS:
@@ -396,7 +396,7 @@ def _parse_iso_cell(text: str, path: Path, line: int, header: str) -> float:
             "2016-10-04T17:25:05Z; fix the value or map a time column in seconds with "
             "--column time=HEADER:s") from None
     if stamp.tzinfo is None:
-        stamp = stamp.replace(tzinfo=timezone.utc)
+        stamp = stamp.replace(tzinfo=UTC)
     return stamp.timestamp()
 
 

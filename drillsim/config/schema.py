@@ -409,7 +409,7 @@ class StringChange(Strict):
     below it are fixed, so a sample shallower than their length is not covered.
     Samples before the first change use the plan's `string`."""
 
-    from_time: Annotated[Union[float, str], Field(
+    from_time: Annotated[float | str, Field(
         description="ISO 8601 time (e.g. 2016-10-05T00:15:00Z, UTC unless a zone is given) "
         "or s on the log's time axis")]
     string: list[Component] = Field(min_length=1)
@@ -422,7 +422,7 @@ class StringChange(Strict):
 
         if isinstance(value, dt.datetime):  # YAML reads an unquoted stamp as a datetime
             if value.tzinfo is None:
-                value = value.replace(tzinfo=dt.timezone.utc)
+                value = value.replace(tzinfo=dt.UTC)
             return value.isoformat()
         if isinstance(value, str):
             from datetime import datetime
@@ -448,11 +448,11 @@ def change_time(change: StringChange) -> float:
     """`from_time` as s: an ISO stamp as s since 1970-01-01T00:00:00Z, a number as is."""
     value = change.from_time
     if isinstance(value, str):
-        from datetime import datetime, timezone
+        from datetime import UTC, datetime
 
         stamp = datetime.fromisoformat(value.strip().replace("Z", "+00:00"))
         if stamp.tzinfo is None:
-            stamp = stamp.replace(tzinfo=timezone.utc)
+            stamp = stamp.replace(tzinfo=UTC)
         return stamp.timestamp()
     return float(value)
 

@@ -166,7 +166,7 @@ def bit_motion(data: FieldData) -> tuple[np.ndarray, np.ndarray]:
     return x + (first[0] if first.size else 0.0), reset
 
 
-def _strokes(x: np.ndarray, t: np.ndarray) -> np.ndarray:
+def _strokes(x: np.ndarray) -> np.ndarray:
     """Stroke id per row (-1 when the bit rests): runs of steps moving one way."""
     n = x.size
     step = np.diff(x)
@@ -224,7 +224,7 @@ def find_trips(data: FieldData, options: TripOptions | None = None) -> TripSampl
     n = data.n_rows
     x, reset = bit_motion(data)
     v, steady = _central_speed(x, t)
-    stroke = _strokes(x, t)
+    stroke = _strokes(x)
     has_hook = np.isfinite(hook)
     n_hook = int(has_hook.sum())
     if n_hook == 0:
@@ -244,7 +244,6 @@ def find_trips(data: FieldData, options: TripOptions | None = None) -> TripSampl
         s = stroke[i]
         s_start[s] = min(s_start[s], i)
         s_end[s] = max(s_end[s], i)
-    s_travel = x[s_end] - x[s_start] if n_strokes else np.zeros(0)
 
     # why each hookload sample is not a trip observation (first reason wins)
     reason = np.full(n, "", dtype=object)
@@ -259,8 +258,9 @@ def find_trips(data: FieldData, options: TripOptions | None = None) -> TripSampl
     moving = np.isfinite(v) & (np.abs(v) >= opt.min_speed) & (np.sign(v) == steady) \
         & (steady != 0)
     mark(~moving, "not moving steadily")
-    travel = np.where(stroke >= 0, np.abs(x - x[np.maximum(s_start[np.maximum(stroke, 0)], 0)]
-                                          if n_strokes else 0.0), 0.0)
+    # travel since the start of the sample's stroke, m
+    start_x = x[s_start[np.maximum(stroke, 0)]] if n_strokes else x
+    travel = np.where(stroke >= 0, np.abs(x - start_x), 0.0)
     mark(travel < opt.breakover_travel, "break-over (loading off the slips)")
     rotating = np.isfinite(rpm) & (rpm > opt.max_rpm)
     circulating = np.isfinite(flow) & (flow > opt.max_flow)
@@ -396,7 +396,7 @@ def find_trips(data: FieldData, options: TripOptions | None = None) -> TripSampl
             f"({threshold / 1e3:.0f} kN), spanning at least {opt.min_trip_span:g} m with "
             f"{opt.min_trip_samples} samples or more. Samples: "
             + ", ".join(f"{k}: {c}" for k, c in counts.items())
-            + (f"; candidate trips rejected: "
+            + ("; candidate trips rejected: "
                + "; ".join(f"lines {r['start_line']}-{r['end_line']} ({r['reason']})"
                            for r in rejected[:5]) if rejected else "")
             + ". Lower --min-trip-span, or map the columns with --column")

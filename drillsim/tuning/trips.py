@@ -72,12 +72,15 @@ def string_epochs(plan) -> list[Epoch]:
 
 def assign_epochs(samples: TripSamples, plan, trajectory, path) -> np.ndarray:
     """Epoch index per sample; FieldDataError when a sample's bit depth is not covered
-    by its string description (shallower than the fixed lower part), below the hole or
-    beyond the survey."""
+    by its `string_changes` description (shallower than the fixed lower part), below the
+    hole or beyond the survey. The plan's own string follows the bit depth as in every
+    tune-friction fit (`tuning.depths.string_at_depth`: pipe added or removed at the top)."""
     epochs = string_epochs(plan)
     starts = np.array([e.start for e in epochs])
     epoch = np.searchsorted(starts, samples.time, side="right") - 1
     for k, e in enumerate(epochs):
+        if k == 0:
+            continue
         inside = np.flatnonzero((epoch == k) & (samples.depth < e.fixed_length - 1e-6))
         if inside.size:
             i = inside[0]
@@ -195,8 +198,6 @@ def fit_trips(model: TripModel, mask=None, *, block: str | float = "slips",
     mask = np.ones(smp.n, dtype=bool) if mask is None else np.asarray(mask, dtype=bool)
     idx = np.flatnonzero(mask)
     y = smp.hookload[idx]
-    u = -smp.speed[idx]  # pulling speed, m/s
-    sgn = model.sign[idx]
     trips_here = sorted(set(smp.trip[idx].tolist()))
     names = ["mu_cased"] + (["mu_open"] if model.has_open else []) + ["mass_scale"]
     if block == "fit":
@@ -248,7 +249,6 @@ def fit_trips(model: TripModel, mask=None, *, block: str | float = "slips",
     if idx.size <= n_par:
         raise FieldDataError(f"{label}: {idx.size} sample(s) cannot determine {n_par} "
                              f"parameters ({', '.join(names)})")
-    del u, sgn
 
     sigma = max(0.02 * float(np.median(np.abs(y - np.median(smp.slips_block_weight[idx])))),
                 1e3)
@@ -256,7 +256,7 @@ def fit_trips(model: TripModel, mask=None, *, block: str | float = "slips",
     res = None
     nfev = 0
     for _ in range(8):
-        res = least_squares(lambda p: (y - predict(p)) / sigma, x, bounds=(lo, hi),
+        res = least_squares(lambda p, s0=sigma: (y - predict(p)) / s0, x, bounds=(lo, hi),
                             method="trf", loss="huber", f_scale=HUBER_SCALE, x_scale=scale,
                             ftol=1e-12, xtol=1e-12, gtol=1e-12, max_nfev=500)
         nfev += int(res.nfev)

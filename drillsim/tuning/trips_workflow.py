@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 
 import numpy as np
 
@@ -102,7 +102,7 @@ def tune_time_log(plan, trajectory, data: FieldData, *, block: str | float = "sl
 def _stamp(data: FieldData, t: float):
     """A time as the log wrote it: ISO 8601 for a stamp column, else s."""
     if is_iso_time(data.columns["time"]):
-        return datetime.fromtimestamp(t, timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
+        return datetime.fromtimestamp(t, UTC).strftime("%Y-%m-%dT%H:%M:%SZ")
     return float(t)
 
 
@@ -179,8 +179,8 @@ def time_log_report(out: TimeLogOutcome) -> dict:
         "n_points": int(fit.mask.sum()),
         "fitted": fit.names,
         "held": {} if "mu_open" in fit.names else {"mu_open": fit.values["mu_open"]},
-        "held_reason": {} if "mu_open" in fit.names else
-        {"mu_open": "no open hole along the string at the sampled depths"},
+        "held_reason": ({} if "mu_open" in fit.names else
+                        {"mu_open": "no open hole along the string at the sampled depths"}),
         "correlation": {"parameters": fit.names, "matrix": fit.correlation.tolist()},
         "stderr_serial_factor": fit.serial_factor,
         "residual_lag1_autocorrelation": fit.lag1,
@@ -188,8 +188,9 @@ def time_log_report(out: TimeLogOutcome) -> dict:
         "pick_up_only": _fit_dict(out.pick_up) if out.pick_up else None,
         "slack_off_only": _fit_dict(out.slack_off) if out.slack_off else None,
         "adequacy": adequacy_out,
-        "adequacy_summary": ("the data call for " + " and ".join(called)) if called else
-        "neither a trip-speed term nor a hoisting drag offset is called for",
+        "adequacy_summary": (("the data call for " + " and ".join(called)) if called else
+                             "neither a trip-speed term nor a hoisting drag offset is called "
+                             "for"),
         "trips": trips,
         "trips_used": [k + 1 for k in out.used_trips],
         "rejected_trips": smp.rejected_trips,
@@ -229,7 +230,7 @@ def format_time_log_report(d: dict) -> str:
     for t in d["trips"]:
         bias = f"{t['bias'] * kn:9.1f}" if "bias" in t else f"{'-':>9}"
         rms = f"{t['rms_residual'] * kn:8.1f}" if "rms_residual" in t else f"{'unused':>8}"
-        lines.append(f"  {t['trip']:<5}{t['direction']:<22}{str(t['start_time']):<22}"
+        lines.append(f"  {t['trip']:<5}{t['direction']:<22}{t['start_time']!s:<22}"
                      f"{t['depth_from']:>7.0f}-{t['depth_to']:<8.0f}{t['n_samples']:>5}"
                      f"{t['median_speed']:>7.2f}{t['block_weight_slips'] * kn:>10.1f}{bias}{rms}")
     lines.append("")
@@ -257,7 +258,8 @@ def format_time_log_report(d: dict) -> str:
     lines.append("  adequacy (each term fitted beside mu_cased and the mass scale):")
     for k, a in d["adequacy"].items():
         unit, scale = ("kN s/m", kn) if a["unit"] == "N s/m" else ("kN", kn)
-        lines.append(f"    {k:<18} {a['value'] * scale:8.2f} {unit} +- {a['stderr_serial'] * scale:.2f}"
+        lines.append(f"    {k:<18} {a['value'] * scale:8.2f} {unit} +- "
+                     f"{a['stderr_serial'] * scale:.2f}"
                      f" (z {a['z_serial']:+.1f}); RMS {a['rms_residual'] * kn:.1f} kN "
                      f"({100 * a['rms_reduction']:+.1f} %); mu_cased -> {a['mu_cased']:.4f}; "
                      + ("called for" if a["called_for"] else "not called for"))
