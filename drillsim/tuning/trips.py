@@ -40,7 +40,8 @@ from drillsim.tuning.timelog import PICK_UP, TripSamples
 MASS_SCALE_BOUNDS = (0.2, 5.0)
 EXTRA_TERMS = ("speed_coefficient", "hoisting_offset")
 # an extra term is called for when it is this many serial-corrected standard errors
-# from zero and it lowers the RMS residual by at least this fraction
+# from zero, has its physical sign (> 0: drag grows with the speed; the sheave friction
+# raises the reading when hoisting) and lowers the RMS residual by at least this fraction
 CALLED_FOR_Z = 2.0
 CALLED_FOR_RMS = 0.05
 
@@ -188,10 +189,11 @@ def _plan_open_mu(plan) -> float:
 
 
 def fit_trips(model: TripModel, mask=None, *, block: str | float = "slips",
-              extra: tuple[str, ...] = (), label: str = "all trips") -> TripFit:
-    """Fit mu_cased (and mu_open when open hole is along the string), the mass scale,
-    per-trip block weights (block='fit') and the `extra` terms to the samples in
-    `mask` (default all)."""
+              extra: tuple[str, ...] = (), label: str = "all trips",
+              mass_scale: float | None = None) -> TripFit:
+    """Fit mu_cased (and mu_open when open hole is along the string), the mass scale
+    (held at `mass_scale` when given), per-trip block weights (block='fit') and the
+    `extra` terms to the samples in `mask` (default all)."""
     from scipy.optimize import least_squares
 
     smp = model.samples
@@ -199,14 +201,19 @@ def fit_trips(model: TripModel, mask=None, *, block: str | float = "slips",
     idx = np.flatnonzero(mask)
     y = smp.hookload[idx]
     trips_here = sorted(set(smp.trip[idx].tolist()))
-    names = ["mu_cased"] + (["mu_open"] if model.has_open else []) + ["mass_scale"]
+    names = ["mu_cased"] + (["mu_open"] if model.has_open else [])
+    if mass_scale is None:
+        names.append("mass_scale")
     if block == "fit":
         names += [f"block_weight_trip_{k + 1}" for k in trips_here]
     names += list(extra)
     mu_o_fixed = _plan_open_mu(model.plan)
 
     def unpack(p):
-        return dict(zip(names, p))
+        v = dict(zip(names, p))
+        if mass_scale is not None:
+            v["mass_scale"] = float(mass_scale)
+        return v
 
     def predict(p, rows=idx):
         v = unpack(p)
@@ -326,23 +333,56 @@ def _lag1_by_trip(r: np.ndarray, trip: np.ndarray) -> float:
     return float(np.sum((d[1:] * d[:-1])[same]) / den)
 
 
+def within_trip_slopes(model: TripModel, fit: TripFit) -> list[dict]:
+    """Per trip, the least-squares slope of the residuals of `fit` against the pulling
+    speed u (N s/m): a speed effect would show inside every trip with one sign."""
+    smp = model.samples
+    idx = np.flatnonzero(fit.mask)
+    out = []
+    for k in sorted(set(smp.trip[idx].tolist())):
+        m = smp.trip[idx] == k
+        u = -smp.speed[idx][m]
+        if m.sum() < 3 or np.std(u) <= 0:
+            continue
+        slope = float(np.polyfit(u, fit.residual[m], 1)[0])
+        out.append({"trip": k + 1, "slope": slope, "speed_std": float(np.std(u))})
+    return out
+
+
 def adequacy(model: TripModel, base: TripFit, block) -> dict[str, dict]:
     """Each extra term fitted beside the base fit: its value, standard errors, the RMS
-    change and whether the data call for it (|z_serial| >= 2 and RMS down >= 5 %)."""
+    change and whether the data call for it: z_serial >= 2, the physical sign, the RMS
+    down by 5 % or more, and (the speed term) the same sign inside every trip."""
     out = {}
+    slopes = within_trip_slopes(model, base)
     for term in EXTRA_TERMS:
+        if term == "hoisting_offset" and block == "fit":
+            out[term] = {"identifiable": False, "called_for": False, "unit": "N",
+                         "reason": "every trip goes one way, so a per-trip block weight "
+                                   "absorbs the offset (use the in-slips block weights)"}
+            continue
         f = fit_trips(model, base.mask, block=block, extra=(term,), label=f"with {term}")
         se = f.stderr[term]
         z = f.values[term] / (se * f.serial_factor) if se > 0 else math.inf
         drop = 1.0 - f.rms / base.rms if base.rms > 0 else 0.0
-        out[term] = {
+        entry = {
+            "identifiable": True,
             "value": f.values[term], "stderr": se, "stderr_serial": se * f.serial_factor,
             "z_serial": z, "rms_residual": f.rms, "rms_reduction": drop,
             "mu_cased": f.values["mu_cased"], "mu_cased_stderr": f.stderr["mu_cased"],
             "mass_scale": f.values["mass_scale"],
-            "called_for": bool(abs(z) >= CALLED_FOR_Z and drop >= CALLED_FOR_RMS),
+            "significant": bool(abs(z) >= CALLED_FOR_Z),
+            "physical_sign": bool(f.values[term] > 0),
             "unit": "N s/m" if term == "speed_coefficient" else "N",
         }
+        called = z >= CALLED_FOR_Z and drop >= CALLED_FOR_RMS
+        if term == "speed_coefficient":
+            entry["within_trip_slopes"] = slopes
+            entry["consistent_within_trips"] = bool(
+                slopes and all(np.sign(x["slope"]) == np.sign(f.values[term]) for x in slopes))
+            called = called and entry["consistent_within_trips"]
+        entry["called_for"] = bool(called)
+        out[term] = entry
     return out
 
 

@@ -33,8 +33,10 @@ class TimeLogOutcome:
     samples: TripSamples
     model: TripModel
     fit: TripFit
-    pick_up: TripFit | None
+    pick_up: TripFit | None  # one direction, mass scale held at the all-trips value
     slack_off: TripFit | None
+    pick_up_free: TripFit | None  # one direction, mass scale fitted too
+    slack_off_free: TripFit | None
     adequacy: dict
     block: str | float
     used_trips: list[int]  # 0-based indices into samples.trips
@@ -79,14 +81,13 @@ def tune_time_log(plan, trajectory, data: FieldData, *, block: str | float = "sl
     pu_mask = mask & (samples.channel == PICK_UP)
     so_mask = mask & (samples.channel == SLACK_OFF)
     notes = []
-    pick_up = slack_off = None
+    one_way: dict[str, TripFit | None] = {}
     for name, m in (("pick-up", pu_mask), ("slack-off", so_mask)):
         if m.sum() > 10:
-            f = fit_trips(model, m, block=block, label=f"{name} only")
-            if name == "pick-up":
-                pick_up = f
-            else:
-                slack_off = f
+            one_way[name] = fit_trips(model, m, block=block, label=f"{name} only",
+                                      mass_scale=fit.values["mass_scale"])
+            one_way[name + " free"] = fit_trips(model, m, block=block,
+                                                label=f"{name} only, own mass")
         else:
             notes.append(f"no {name}-only fit: {int(m.sum())} {name} sample(s)")
     extra = adequacy(model, fit, block)
@@ -94,8 +95,9 @@ def tune_time_log(plan, trajectory, data: FieldData, *, block: str | float = "sl
     if samples.rejected_trips:
         notes.append(f"{len(samples.rejected_trips)} candidate trip(s) not used (too short, "
                      "too few samples, or rotating / circulating): see rejected_trips")
-    return TimeLogOutcome(samples, model, fit, pick_up, slack_off, extra, block, used, plan,
-                          data, timings={"read_find": t1 - t0, "bundles": t2 - t1,
+    return TimeLogOutcome(samples, model, fit, one_way.get("pick-up"), one_way.get("slack-off"),
+                          one_way.get("pick-up free"), one_way.get("slack-off free"), extra,
+                          block, used, plan, data, timings={"read_find": t1 - t0, "bundles": t2 - t1,
                                          "fits": t3 - t2}, notes=notes)
 
 
@@ -114,7 +116,8 @@ def _fit_dict(fit: TripFit) -> dict:
         "mu_cased_stderr": fit.stderr["mu_cased"],
         "mu_cased_stderr_serial": fit.stderr_serial("mu_cased"),
         "mass_scale": fit.values["mass_scale"],
-        "mass_scale_stderr": fit.stderr["mass_scale"],
+        "mass_scale_stderr": fit.stderr.get("mass_scale"),
+        "mass_scale_held": "mass_scale" not in names,
         "correlation_mu_cased_mass_scale": fit.corr("mu_cased", "mass_scale"),
         "rms_residual": fit.rms,
         "n_points": int(fit.mask.sum()),
@@ -187,6 +190,8 @@ def time_log_report(out: TimeLogOutcome) -> dict:
         "sigma": fit.sigma,
         "pick_up_only": _fit_dict(out.pick_up) if out.pick_up else None,
         "slack_off_only": _fit_dict(out.slack_off) if out.slack_off else None,
+        "pick_up_only_own_mass": _fit_dict(out.pick_up_free) if out.pick_up_free else None,
+        "slack_off_only_own_mass": _fit_dict(out.slack_off_free) if out.slack_off_free else None,
         "adequacy": adequacy_out,
         "adequacy_summary": (("the data call for " + " and ".join(called)) if called else
                              "neither a trip-speed term nor a hoisting drag offset is called "
@@ -205,7 +210,9 @@ def time_log_report(out: TimeLogOutcome) -> dict:
         "depth_max": float(smp.depth[fit.mask].max()),
         "converged": fit.converged,
         "message": "converged" if fit.converged else "least squares did not converge",
-        "warnings": list(fit.warnings),
+        "warnings": list(fit.warnings) + [w for f in (out.pick_up, out.slack_off,
+                                                       out.pick_up_free, out.slack_off_free)
+                                           if f is not None for w in f.warnings],
         "notes": list(out.notes),
         "timings_s": out.timings,
         "wall_time_s": float(sum(out.timings.values())),
@@ -234,22 +241,24 @@ def format_time_log_report(d: dict) -> str:
                      f"{t['depth_from']:>7.0f}-{t['depth_to']:<8.0f}{t['n_samples']:>5}"
                      f"{t['median_speed']:>7.2f}{t['block_weight_slips'] * kn:>10.1f}{bias}{rms}")
     lines.append("")
-    lines.append(f"  {'fit':<22}{'mu_cased':>10}{'stderr':>9}{'x serial':>10}{'mass scale':>12}"
+    lines.append(f"  {'fit':<26}{'mu_cased':>10}{'stderr':>9}{'x serial':>10}{'mass scale':>12}"
                  f"{'stderr':>9}{'corr':>7}{'RMS kN':>8}{'n':>5}")
 
     def row(f):
-        lines.append(f"  {f['label']:<22}{f['mu_cased']:>10.4f}{f['mu_cased_stderr']:>9.4f}"
+        held = f.get("mass_scale_held")
+        mass_se = f"{'held':>9}" if held else f"{f['mass_scale_stderr']:>9.4f}"
+        corr = f"{'-':>7}" if held else f"{(f['correlation_mu_cased_mass_scale'] or 0.0):>7.2f}"
+        lines.append(f"  {f['label']:<26}{f['mu_cased']:>10.4f}{f['mu_cased_stderr']:>9.4f}"
                      f"{f['mu_cased_stderr_serial']:>10.4f}{f['mass_scale']:>12.4f}"
-                     f"{f['mass_scale_stderr']:>9.4f}"
-                     f"{(f['correlation_mu_cased_mass_scale'] or 0.0):>7.2f}"
-                     f"{f['rms_residual'] * kn:>8.1f}{f['n_points']:>5}")
+                     f"{mass_se}{corr}{f['rms_residual'] * kn:>8.1f}{f['n_points']:>5}")
 
     row({"label": "all trips", "mu_cased": d["mu_cased"], "mu_cased_stderr": d["mu_cased_stderr"],
          "mu_cased_stderr_serial": d["mu_cased_stderr_serial"], "mass_scale": d["mass_scale"],
          "mass_scale_stderr": d["mass_scale_stderr"],
          "correlation_mu_cased_mass_scale": d["correlation_mu_cased_mass_scale"],
          "rms_residual": d["rms_residual_total"], "n_points": d["n_points"]})
-    for key in ("pick_up_only", "slack_off_only"):
+    for key in ("pick_up_only", "slack_off_only", "pick_up_only_own_mass",
+                "slack_off_only_own_mass"):
         if d[key]:
             row(d[key])
     lines.append(f"  block weight: {d['block_weight_source']}"
@@ -257,12 +266,18 @@ def format_time_log_report(d: dict) -> str:
     lines.append("")
     lines.append("  adequacy (each term fitted beside mu_cased and the mass scale):")
     for k, a in d["adequacy"].items():
+        if not a["identifiable"]:
+            lines.append(f"    {k:<18} not identifiable: {a['reason']}")
+            continue
         unit, scale = ("kN s/m", kn) if a["unit"] == "N s/m" else ("kN", kn)
         lines.append(f"    {k:<18} {a['value'] * scale:8.2f} {unit} +- "
                      f"{a['stderr_serial'] * scale:.2f}"
                      f" (z {a['z_serial']:+.1f}); RMS {a['rms_residual'] * kn:.1f} kN "
                      f"({100 * a['rms_reduction']:+.1f} %); mu_cased -> {a['mu_cased']:.4f}; "
-                     + ("called for" if a["called_for"] else "not called for"))
+                     + ("called for" if a["called_for"] else "not called for"
+                        + ("" if a["physical_sign"] else " (unphysical sign)")
+                        + ("" if a.get("consistent_within_trips", True)
+                           else " (not the same sign inside every trip)")))
     lines.append(f"    {d['adequacy_summary']}")
     lines.append("")
     lines.append("  fitted friction for the plan (static keeps the plan's static/kinetic ratio):")
