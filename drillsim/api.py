@@ -398,8 +398,15 @@ def tune_friction(plan: PlanLike, field_file: Path | str,
         raise ConfigError([Problem("trajectory", str(exc))], str(loaded.path)) from None
     data = read_field_data(field_file, list(columns or []))
     if tuning.is_time_log(data):  # a rig time log: the trips in it (tuning.trips_workflow)
-        return _tune_time_log(loaded, trajectory, data, options.block_weight, block_text,
-                              trips, min_trip_span, segment_length, plot)
+        unused = [name for name, value, default in (
+            ("--mu-cased", mu_cased, "fit"), ("--mu-open", mu_open, "fit"),
+            ("--depth-range", depth_range, None), ("--validate-range", validate_range, None),
+            ("--channels", chosen, None), ("--confirm", confirm, False),
+            ("--sigma", list(sigma or []) or None, None)) if value != default]
+        report = _tune_time_log(loaded, trajectory, data, options.block_weight, block_text,
+                                trips, min_trip_span, segment_length, plot)
+        report["notes"] += [f"{name} is not used for time logs" for name in unused]
+        return report
     if block_text == "slips":
         raise FieldDataError("--block-weight slips needs a time log (a file with a time "
                              "column); use 'fit' or a force")

@@ -121,7 +121,7 @@ def tune_friction(
     if as_json:
         print_json(report)
     elif report.get("kind") == "time log":
-        from drillsim.tuning.trips_workflow import format_time_log_report
+        from drillsim.tuning import format_time_log_report
 
         typer.echo(format_time_log_report(report))
     else:

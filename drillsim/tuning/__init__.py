@@ -76,6 +76,7 @@ from drillsim.tuning.observations import (
 from drillsim.tuning.plots import plot
 from drillsim.tuning.report import result_dict, sanity_notes, set_overrides, yaml_snippet
 from drillsim.tuning.timelog import is_time_log
+from drillsim.tuning.trips_workflow import format_time_log_report
 from drillsim.tuning.workflow import TuneOutcome, tune
 
 __all__ = [
@@ -85,7 +86,7 @@ __all__ = [
     "DepthSet", "FitOptions", "FitResult", "Fitter", "ForwardModel", "Observations",
     "Selection", "TuneOutcome",
     "bundle_at_depth", "channel_stats", "check_depths", "confirm", "huber_kappa",
-    "is_time_log",
+    "format_time_log_report", "is_time_log",
     "parse_range", "plot", "result_dict", "sanity_notes", "select_observations",
     "set_overrides", "string_at_depth", "tune", "yaml_snippet",
 ]

@@ -121,8 +121,14 @@ class TripSamples:
 
 
 def is_time_log(data: FieldData) -> bool:
-    """A field file is a time log when it has a `time` column."""
-    return data.has("time")
+    """A field file is a rig time log when it has a `time` and a `bit_depth` column and
+    is not indexed by measured depth: no `md` column, or a LAS file whose index curve is
+    the time. (A depth-indexed drilling log with a time curve stays a drilling log.)"""
+    if not (data.has("time") and data.has("bit_depth")):
+        return False
+    if not data.has("md"):
+        return True
+    return data.format == "las" and data.columns["time"].header == data.headers[0]
 
 
 def check_time(data: FieldData) -> None:

@@ -342,9 +342,11 @@ def within_trip_slopes(model: TripModel, fit: TripFit) -> list[dict]:
     for k in sorted(set(smp.trip[idx].tolist())):
         m = smp.trip[idx] == k
         u = -smp.speed[idx][m]
-        if m.sum() < 3 or np.std(u) <= 0:
+        if m.sum() < 3 or np.std(u) < 1e-3:  # m/s: no speed variation to read a slope from
             continue
-        slope = float(np.polyfit(u, fit.residual[m], 1)[0])
+        du = u - u.mean()
+        # slope = cov(u, r) / var(u)
+        slope = float(np.dot(du, fit.residual[m]) / np.dot(du, du))
         out.append({"trip": k + 1, "slope": slope, "speed_std": float(np.std(u))})
     return out
 

@@ -170,3 +170,20 @@ string_changes:
     assert "string_changes.0.string" in r.stderr and "exactly one bit" in r.stderr
     assert "string_changes.1.from_time" in r.stderr and "ISO 8601" in r.stderr
     assert "(line " in r.stderr
+
+
+def test_a_depth_indexed_log_with_a_time_column_is_not_a_time_log(tmp_path):
+    from drillsim.fielddata import read_field_data
+    from drillsim.tuning import is_time_log
+
+    depth_log = tmp_path / "depth.csv"
+    depth_log.write_text("md_m,bit_depth_m,time_s,hookload_kN,wob_kN\n1000,1000,0,900,50\n")
+    assert not is_time_log(read_field_data(depth_log))
+    time_log = tmp_path / "time.csv"
+    time_log.write_text("time_utc,bit_depth_m,block_pos_m,hookload_kN,flow_in_L_per_min\n"
+                        "2016-10-04T17:25:05Z,2573.9,13.12,662.2,0.0\n")
+    data = read_field_data(time_log)
+    assert is_time_log(data)
+    assert data.values["time"][0] == pytest.approx(1475601905.0)
+    assert data.columns["block_position"].header == "block_pos_m"
+    assert data.values["flow_rate"][0] == 0.0
