@@ -187,3 +187,24 @@ def test_a_depth_indexed_log_with_a_time_column_is_not_a_time_log(tmp_path):
     assert data.values["time"][0] == pytest.approx(1475601905.0)
     assert data.columns["block_position"].header == "block_pos_m"
     assert data.values["flow_rate"][0] == 0.0
+
+
+def test_time_log_as_las_and_with_column_maps(tmp_path):
+    csv = _simple_log(tmp_path / "pull.csv")
+    rows = [line.split(",") for line in csv.read_text().splitlines()[1:]]
+    las = tmp_path / "pull.las"
+    with las.open("w") as out:
+        out.write("~Version\nVERS. 2.0 :\nWRAP. NO :\n~Well\nNULL. -999.25 :\n"
+                  "~Curve\nTIME.s :\nBDEP.m :\nBPOS.m :\nHKLD.kN :\n~A\n")
+        for t, bit, block, hook, *_ in rows:
+            out.write(f"{t} {bit} {block} {hook or -999.25}\n")
+    d = json.loads(invoke(TWIN_PLAN, las, "--json").stdout)
+    assert d["kind"] == "time log" and len(d["trips"]) == 1
+    renamed = tmp_path / "renamed.csv"
+    renamed.write_text(csv.read_text().replace(
+        "time_s,bit_depth_m,block_pos_m,hookload_kN", "Stamp,TALLY,BLOCK,HKLD", 1))
+    d2 = json.loads(invoke(TWIN_PLAN, renamed, "--json", "--column", "time=Stamp:s",
+                           "--column", "bit_depth=TALLY:m", "--column", "block_position=BLOCK:m",
+                           "--column", "hookload=HKLD:kN").stdout)
+    assert d2["n_points"] == d["n_points"]
+    assert d2["mu_cased"] == pytest.approx(d["mu_cased"])
