@@ -81,6 +81,15 @@ def tune_time_log(plan, trajectory, data: FieldData, *, block: str | float = "sl
     pu_mask = mask & (samples.channel == PICK_UP)
     so_mask = mask & (samples.channel == SLACK_OFF)
     notes = []
+    iso_log = is_iso_time(data.columns["time"])
+    for k, change in enumerate(plan.string_changes or []):
+        if isinstance(change.from_time, str) != iso_log:
+            notes.append(
+                f"string_changes.{k}.from_time is {'an ISO time' if not iso_log else 'in s'} "
+                f"but the log's time column {data.columns['time'].header!r} is "
+                f"{'in s' if not iso_log else 'ISO 8601'}: both are compared as s since "
+                "1970-01-01T00:00:00Z")
+            break
     one_way: dict[str, TripFit | None] = {}
     for name, m in (("pick-up", pu_mask), ("slack-off", so_mask)):
         if m.sum() > 10:
