@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import math
 import re
+import warnings
 from functools import lru_cache
 
 import pint
@@ -35,6 +36,9 @@ _DEFINITIONS = [
     "sg = 1000 kg / m**3 = SG",
     "lbf_ft = foot * force_pound = ftlbf",
     "klbf = 1000 * force_pound",
+    # field units of mud weight and rotary speed
+    "pcf = pound / foot ** 3",
+    "rev = revolution",
 ]
 
 
@@ -100,6 +104,45 @@ def _article(kind: str) -> str:
     return ("an " if words[0] in "aeiou" else "a ") + words
 
 
+# --------------------------------------------------------------------------- field spellings
+class UnitNotice(UserWarning):
+    """A value was read in a way the user may not have meant (a mass given for a force);
+    the CLI prints it as a note on stderr."""
+
+
+# "ft3", "in2", "m3" -> "ft**3": the powers drillers write without "**"
+_UNIT_POWER = re.compile(r"\b(ft|in|m|cm|mm|yd|gal)([23])\b")
+# "cp" is pint's cup (a volume); in a plan it is always centipoise
+_CENTIPOISE = re.compile(r"\bcp\b")
+
+
+def _field_spelling(text: str) -> str:
+    """Field spellings pint does not read: lb/ft3 -> lb/ft**3, 20 cp -> 20 cP."""
+    text = _UNIT_POWER.sub(lambda m: f"{m.group(1)}**{m.group(2)}", text)
+    return _CENTIPOISE.sub("cP", text)
+
+
+def _weight_if_mass(quantity, kind: str, value: object):
+    """A mass where a force is expected ('13.5 klb' for a WOB) is the weight of that mass
+    at standard gravity, as drillers mean it: W = m g_n, 1 klb -> 1 klbf. Says so in a
+    UnitNotice. Any other quantity is returned unchanged."""
+    if kind != "force" or not isinstance(quantity, pint.Quantity):
+        return quantity
+    if quantity.dimensionality != registry().Quantity(1, "kg").dimensionality:
+        return quantity
+    # W = m g_n  (g_n = 9.80665 m/s2, the standard gravity that defines lbf and kgf)
+    weight = (quantity * registry().Quantity(1, "standard_gravity")).to("N")
+    unit = f"{quantity.units:~}"
+    in_kn = f"{weight.magnitude / 1e3:.4g} kN"
+    # lb -> lbf, klb -> klbf: the same number in the force unit of that name
+    as_force = f"{quantity.magnitude:g} {unit}f" if unit.endswith("lb") else in_kn
+    read_as = in_kn if as_force == in_kn else f"{as_force} ({in_kn})"
+    warnings.warn(UnitNotice(
+        f"{value!r} is a mass where a force is expected: read as the weight of that mass, "
+        f"{read_as}; write '{as_force}' to say so"), stacklevel=4)
+    return weight
+
+
 def to_plan_unit(value: object, kind: str) -> float:
     """Read `value` (number or unit string) as a quantity of `kind`, in its plan unit.
 
@@ -117,6 +160,7 @@ def to_plan_unit(value: object, kind: str) -> float:
                 f"comma; use {example}"
             )
         text = _PER_NUMBER.sub(lambda m: f"/({m.group(1)} {m.group(2)})", value.strip())
+        text = _field_spelling(text)
         ureg = registry()
         try:
             quantity = ureg.Quantity(text)
@@ -124,6 +168,7 @@ def to_plan_unit(value: object, kind: str) -> float:
             raise UnitParseError(
                 f"cannot read {value!r} as {_article(kind)}: {exc}; use {example}"
             ) from None
+        quantity = _weight_if_mass(quantity, kind, value)
         try:
             if not isinstance(quantity, pint.Quantity):
                 result = float(quantity)

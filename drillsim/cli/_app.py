@@ -48,6 +48,29 @@ def _version_callback(value: bool):
 def main(version: bool = typer.Option(False, "--version", callback=_version_callback,
                                       is_eager=True, help="Print the version and exit.")):
     """drillsim command line."""
+    show_unit_notices()
+
+
+def show_unit_notices() -> None:
+    """Print a drillsim.units.UnitNotice (a mass read as a force...) as one 'note:' line
+    on stderr, once per message; every other warning keeps Python's handling."""
+    import warnings
+
+    from drillsim.units import UnitNotice
+
+    warnings.simplefilter("default", UnitNotice)  # also resets "once per message"
+    if getattr(warnings.showwarning, "_drillsim_notes", False):
+        return
+    previous = warnings.showwarning
+
+    def show(message, category, filename, lineno, file=None, line=None):
+        if issubclass(category, UnitNotice):
+            err(f"drillsim: note: {message}")
+        else:
+            previous(message, category, filename, lineno, file, line)
+
+    show._drillsim_notes = True
+    warnings.showwarning = show
 
 
 def add_command(target: typer.Typer, name: str, callback: Callable) -> None:
