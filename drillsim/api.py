@@ -35,7 +35,7 @@ from drillsim.params import build_bundle, hole_depth, normal_force_bundle
 from drillsim.stability import step_limit
 from drillsim.torque_drag import torque_drag as soft_string_torque_drag
 from drillsim.trajectory import trajectory_from_config
-from drillsim.units import UnitParseError, to_plan_unit
+from drillsim.units import UnitNotice, UnitParseError, to_plan_unit
 
 if TYPE_CHECKING:
     from drillsim.agitator_fit import AgitatorFit
@@ -218,6 +218,27 @@ def plot(run_file: Path | str, output: Path | str | None = None) -> Path:
 
     run_file = Path(run_file)
     return plot_run(run_file, output if output is not None else run_file.with_suffix(".png"))
+
+
+def init(path: Path | str, *, units: str = "si", overwrite: bool = False) -> Path:
+    """Write the starter plan (PRODUCT.md `drillsim init`): every field of the schema
+    with its default, unit and source (drillsim.config.template), `units` 'si' or
+    'field' (ft, in, ppg, klbf). OutputError (exit code 2) for an existing file without
+    `overwrite`, a missing folder or an unknown unit system; returns the path written."""
+    from drillsim.config.template import UNIT_SYSTEMS, plan_template
+
+    path = Path(path)
+    if units not in UNIT_SYSTEMS:
+        raise OutputError(f"--units {units!r}: use one of {', '.join(UNIT_SYSTEMS)}")
+    if path.exists() and not overwrite:
+        raise OutputError(f"{path} exists; use --overwrite to replace it")
+    if path.is_dir():
+        raise OutputError(f"{path} is a folder; give the plan file to write")
+    parent = path.parent if str(path.parent) else Path(".")
+    if not parent.is_dir():
+        raise OutputError(f"{path}: folder {parent} does not exist")
+    path.write_text(plan_template(units), encoding="utf-8")
+    return path
 
 
 def _check_plot_folder(figure: Path | str | None) -> None:
@@ -510,6 +531,7 @@ def sweep(study: Path | str, *, workers: int | None = None, scheduler: str | Non
 
 
 __all__ = [
-    "load", "validate", "torque_drag", "torque_and_drag", "run", "summary", "plot",
+    "load", "validate", "torque_drag", "torque_and_drag", "run", "summary", "plot", "init",
     "tune_friction", "fit_agitator", "sweep", "RunReport", "AgitatorReport", "SweepReport",
+    "UnitNotice",
 ]

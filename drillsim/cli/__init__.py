@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from drillsim.cli import (
     fit_agitator,
+    init,
     plot,
     run,
     summary,
@@ -22,7 +23,7 @@ from drillsim.cli import (
 from drillsim.cli._app import app
 
 # the order of `drillsim --help`
-COMMANDS = (validate, torque_drag, run, summary, plot, tune_friction, sweep, fit_agitator)
+COMMANDS = (init, validate, torque_drag, run, summary, plot, tune_friction, sweep, fit_agitator)
 
 for _command in COMMANDS:
     _command.register(app)

@@ -30,7 +30,8 @@ app = typer.Typer(
         "Example:  drillsim run configs/horizontal_well.yaml -o run.h5"
     ),
     no_args_is_help=True,
-    add_completion=False,
+    add_completion=True,  # --install-completion / --show-completion (typer's)
+    context_settings={"help_option_names": ["-h", "--help"]},  # every command inherits it
     pretty_exceptions_enable=False,
 )
 
@@ -56,7 +57,7 @@ def show_unit_notices() -> None:
     on stderr, once per message; every other warning keeps Python's handling."""
     import warnings
 
-    from drillsim.units import UnitNotice
+    from drillsim.api import UnitNotice
 
     warnings.simplefilter("default", UnitNotice)  # also resets "once per message"
     if getattr(warnings.showwarning, "_drillsim_notes", False):
@@ -80,7 +81,17 @@ def add_command(target: typer.Typer, name: str, callback: Callable) -> None:
                                    if info.callback else "")
         if registered == name:
             return
-    target.command(name)(callback)
+    target.command(name, short_help=short_help(callback))(callback)
+
+
+def short_help(callback: Callable) -> str | None:
+    """The first paragraph of a command's docstring as one line: the row of the command
+    list in `drillsim --help`, which would otherwise keep the docstring's line breaks
+    and wrap raggedly at 80 columns."""
+    doc = (callback.__doc__ or "").strip()
+    if not doc:
+        return None
+    return " ".join(doc.split("\n\n")[0].split())
 
 
 # --------------------------------------------------------------------------- messages

@@ -30,6 +30,7 @@ def _kind(kind: str):
         except UnitParseError as exc:
             raise ValueError(str(exc)) from None
 
+    parse.unit_kind = kind  # read by drillsim.config.template (the unit of each field)
     return BeforeValidator(parse)
 
 
