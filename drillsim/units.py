@@ -122,24 +122,25 @@ def _field_spelling(text: str) -> str:
     return _CENTIPOISE.sub("cP", text)
 
 
+_MASS = pint.util.UnitsContainer({"[mass]": 1})
+
+
 def _weight_if_mass(quantity, kind: str, value: object):
-    """A mass where a force is expected ('13.5 klb' for a WOB) is the weight of that mass
-    at standard gravity, as drillers mean it: W = m g_n, 1 klb -> 1 klbf. Says so in a
-    UnitNotice. Any other quantity is returned unchanged."""
+    """A pound mass where a force is expected ('13.5 klb', '40000 lb' for a WOB or a
+    hookload) is the weight of that mass at standard gravity, as drillers mean it:
+    W = m g_n, so 1 klb reads as 1 klbf. Says so in a UnitNotice. Other masses (kg, t)
+    stay a wrong dimension; any other quantity is returned unchanged."""
     if kind != "force" or not isinstance(quantity, pint.Quantity):
         return quantity
-    if quantity.dimensionality != registry().Quantity(1, "kg").dimensionality:
-        return quantity
-    # W = m g_n  (g_n = 9.80665 m/s2, the standard gravity that defines lbf and kgf)
+    if quantity.dimensionality != _MASS or not str(quantity.units).endswith("pound"):
+        return quantity  # pound, kilopound only
+    # W = m g_n  (g_n = 9.80665 m/s2, the standard gravity that defines lbf)
     weight = (quantity * registry().Quantity(1, "standard_gravity")).to("N")
-    unit = f"{quantity.units:~}"
-    in_kn = f"{weight.magnitude / 1e3:.4g} kN"
-    # lb -> lbf, klb -> klbf: the same number in the force unit of that name
-    as_force = f"{quantity.magnitude:g} {unit}f" if unit.endswith("lb") else in_kn
-    read_as = in_kn if as_force == in_kn else f"{as_force} ({in_kn})"
+    as_force = f"{quantity.magnitude:g} {quantity.units:~}f"  # lb -> lbf, klb -> klbf
     warnings.warn(UnitNotice(
         f"{value!r} is a mass where a force is expected: read as the weight of that mass, "
-        f"{read_as}; write '{as_force}' to say so"), stacklevel=4)
+        f"{as_force} ({weight.magnitude / 1e3:.4g} kN); write '{as_force}' to say so"),
+        stacklevel=4)
     return weight
 
 

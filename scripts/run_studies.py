@@ -54,6 +54,25 @@ def run(name: str, workers: int | None) -> Path:
 
 
 # --------------------------------------------------------------------------- agitator
+AGITATOR_KEYS = ("string.agitator.frequency", "string.agitator.force_amplitude",
+                 "string.4.length")
+AGITATOR_BELOW = 18 + 8 + 0.3  # m: MWD collar + motor + bit below the pipe string.4
+
+
+def agitator_place(row: dict) -> float:
+    """The agitator's distance to the bit, m: the pipe below it plus the BHA."""
+    return float(row[AGITATOR_KEYS[2]]) + AGITATOR_BELOW
+
+
+def agitator_line(amp: float, f: float, r: dict, base: float) -> str:
+    """One row of the placement table (tests/studies/test_agitator_table.py reads these
+    back); `base` is the weight transfer ratio without the tool at the same placement."""
+    wtr = value(r, "weight_transfer_ratio")
+    return (f"| {amp / 1e3:.0f} kN | {f:g} | {value(r, 'wob_mean') / 1e3:.1f} | "
+            f"{value(r, 'surface_wob_mean') / 1e3:.1f} | {wtr:.3f} | {wtr / base:.2f}x | "
+            f"{value(r, 'rop_mean') * 3600:.2f} |")
+
+
 def agitator_report(summary: Path) -> None:
     import matplotlib
 
@@ -61,14 +80,10 @@ def agitator_report(summary: Path) -> None:
     import matplotlib.pyplot as plt
 
     rows = read_rows(summary)
-    fkey, akey, pkey = ("string.agitator.frequency", "string.agitator.force_amplitude",
-                        "string.4.length")
+    fkey, akey, _ = AGITATOR_KEYS
     table = {}
     for r in rows:
-        f = float(r[fkey])
-        amp = _num(r[akey])
-        place = float(r[pkey]) + 18 + 8 + 0.3  # pipe below the agitator + BHA = distance to bit
-        table[(place, amp, f)] = r
+        table[(agitator_place(r), _num(r[akey]), float(r[fkey]))] = r
     places = sorted({k[0] for k in table})
     amps = sorted({k[1] for k in table})
     freqs = sorted({k[2] for k in table})
@@ -103,12 +118,7 @@ def agitator_report(summary: Path) -> None:
                   "|---|---|---|---|---|---|---|"]
         for amp in amps:
             for f in freqs:
-                r = table[(place, amp, f)]
-                wtr = value(r, "weight_transfer_ratio")
-                lines.append(
-                    f"| {amp / 1e3:.0f} kN | {f:g} | {value(r, 'wob_mean') / 1e3:.1f} | "
-                    f"{value(r, 'surface_wob_mean') / 1e3:.1f} | {wtr:.3f} | {wtr / base:.2f}x | "
-                    f"{value(r, 'rop_mean') * 3600:.2f} |")
+                lines.append(agitator_line(amp, f, table[(place, amp, f)], base))
                 if amp == 0.0:
                     break  # without the tool the frequency does not matter
         lines.append("")

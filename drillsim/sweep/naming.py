@@ -7,6 +7,8 @@ import hashlib
 import json
 import re
 from collections.abc import Sequence
+from functools import lru_cache
+from pathlib import Path
 
 from drillsim.paths import resolve_relative
 
@@ -77,10 +79,26 @@ def case_names(override_maps: Sequence[dict], keys: Sequence[str]) -> list[str]:
             for n, m in zip(names, override_maps)]
 
 
+@lru_cache(maxsize=1)
+def code_digest() -> str:
+    """Hash of every .py file of the drillsim package (as the numba cache folder is
+    keyed): a case file written by other code is not a finished case of this code."""
+    package = Path(__file__).resolve().parents[1]
+    digest = hashlib.sha256()
+    for source in sorted(package.rglob("*.py")):
+        digest.update(source.relative_to(package).as_posix().encode())
+        digest.update(source.read_bytes())
+    return digest.hexdigest()
+
+
 def config_hash(loaded) -> str:
     """Hash of a case's configuration: the validated plan in SI (so '80 kN' and 80000
-    agree, comments do not count) and the contents of the files it names."""
+    agree, comments do not count), the contents of the files it names, and the code
+    that computes it (code_digest). Without the code, a rerun after a change of drillsim
+    reused the case files of the old code, and the study tables written from them
+    (scripts/run_studies.py) no longer came from the code."""
     h = hashlib.sha256()
+    h.update(code_digest().encode())
     h.update(canonical_json(loaded.plan.model_dump(mode="json")).encode())
     names = []
     if loaded.plan.trajectory.survey_file:

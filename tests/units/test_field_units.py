@@ -44,9 +44,10 @@ def test_pound_mass_for_a_force_is_its_weight(mass, force, newtons):
     assert value == to_plan_unit(force, "force")
 
 
-def test_tonnes_for_a_force_is_their_weight():
-    with pytest.warns(UnitNotice, match="196.1 kN"):
-        assert to_plan_unit("20 t", "force") == pytest.approx(20e3 * G_N, rel=1e-12)
+@pytest.mark.parametrize("text", ["40 kg", "20 t"])
+def test_other_masses_are_still_wrong_for_a_force(text):
+    with pytest.raises(UnitParseError, match="wrong dimension for a force"):
+        to_plan_unit(text, "force")
 
 
 def test_a_force_gives_no_notice_and_a_mass_field_stays_a_mass():
@@ -54,6 +55,7 @@ def test_a_force_gives_no_notice_and_a_mass_field_stays_a_mass():
         warnings.simplefilter("error", UnitNotice)
         assert to_plan_unit("13.5 klbf", "force") == pytest.approx(13.5e3 * LB * G_N)
         assert to_plan_unit("20 t", "mass") == 20000.0
+        assert to_plan_unit("40000 lb", "mass") == pytest.approx(40000 * LB)
 
 
 def test_a_mass_is_still_wrong_for_a_length():
