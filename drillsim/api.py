@@ -89,7 +89,7 @@ def validate(plan: PlanLike, overrides: Sequence[str] | None = None) -> dict:
     plan = loaded.plan
     trajectory, bundle = _bundle(loaded)
     try:
-        build_model(plan, trajectory, bundle, base_dir=loaded.base_dir)
+        model = build_model(plan, trajectory, bundle, base_dir=loaded.base_dir)
     except ConfigError as exc:
         raise loaded.annotate(exc) from None
     depth = hole_depth(plan)
@@ -120,8 +120,25 @@ def validate(plan: PlanLike, overrides: Sequence[str] | None = None) -> dict:
         "natural_frequencies_torsional": torsional,
         "stable_time_step": limit.stable_time_step,
         "default_time_step": limit.default_dt,
+        **_step_of_run(plan, model, limit),
         **resolved_variants(plan),
     }
+
+
+def _step_of_run(plan, model, limit) -> dict:
+    """The fixed step `run` will take and why (stability.step_of_run); None for LSODA."""
+    from drillsim import layout as L
+    from drillsim.stability import step_of_run
+
+    integ = plan.simulation.integrator
+    interval = plan.simulation.output.interval
+    if integ.method != "fixed":
+        return {"run_time_step": None, "steps_per_output_sample": None,
+                "time_step_target": None, "time_step_source": integ.method,
+                "output_interval": interval}
+    agitator_hz = float(model.SP[L.SP_AG_FREQ]) if model.agitator_node >= 0 else 0.0
+    return {**step_of_run(integ.dt, limit, interval, force=integ.force,
+                          agitator_frequency=agitator_hz), "output_interval": interval}
 
 
 def torque_drag(plan: PlanLike, overrides: Sequence[str] | None = None, *,

@@ -93,3 +93,26 @@ def choose_step(requested: float | None, limit: StepLimit, output_interval: floa
         target = min(target, 1.0 / (STEPS_PER_AGITATOR_PERIOD * agitator_frequency))
     every = max(1, int(math.ceil(output_interval / target - 1e-9)))
     return output_interval / every, every
+
+
+def step_of_run(requested: float | None, limit: StepLimit, output_interval: float,
+                force: bool = False, agitator_frequency: float = 0.0) -> dict:
+    """The step `drillsim run` takes and why (for `drillsim validate`): the target (the
+    requested dt, or SAFETY x the limit, or 1/40 of the agitator period when that is
+    shorter) rounded DOWN so that a whole number of steps fills the output interval.
+    Keys: run_time_step, steps_per_output_sample, time_step_target, time_step_source
+    ('requested' | 'default' | 'agitator'); the step is None when the requested dt is
+    above the stable limit (run refuses it)."""
+    source = "requested" if requested is not None else "default"
+    target = requested if requested is not None else limit.default_dt
+    if requested is None and agitator_frequency > 0:
+        agitator_step = 1.0 / (STEPS_PER_AGITATOR_PERIOD * agitator_frequency)
+        if agitator_step < target:
+            target, source = agitator_step, "agitator"
+    try:
+        dt, every = choose_step(requested, limit, output_interval, force=force,
+                                agitator_frequency=agitator_frequency)
+    except ValueError:
+        dt, every = None, None
+    return {"run_time_step": dt, "steps_per_output_sample": every,
+            "time_step_target": target, "time_step_source": source}

@@ -48,8 +48,31 @@ def format_validation(data: dict) -> str:
         f"  torsional modes     {freq_t} Hz",
         f"  stable time step    {data['stable_time_step'] * 1e3:.3f} ms "
         f"(default dt {data['default_time_step'] * 1e3:.3f} ms)",
+        *step_lines(data),
     ]
     return "\n".join(lines)
+
+
+def step_lines(data: dict) -> list[str]:
+    """Why `run` takes the step it takes: the target (the default, half the stable
+    limit; 1/40 of the agitator period if shorter; or the requested dt) rounded down so
+    that a whole number of steps fills simulation.output.interval."""
+    dt, every = data.get("run_time_step"), data.get("steps_per_output_sample")
+    source = data.get("time_step_source")
+    if dt is None:
+        if source in ("fixed", "requested", "default", "agitator"):
+            return ["  run time step       none: the requested dt is above the stable limit"]
+        return [f"  run time step       adaptive ({source})"]
+    target = f"{data['time_step_target'] * 1e3:.3f} ms"
+    why = {"default": f"the default dt {target}",
+           "agitator": f"1/40 of the agitator period, {target}",
+           "requested": f"simulation.integrator.dt {target}"}[source]
+    interval = data["output_interval"]
+    return [f"  run time step       {dt * 1e3:.3f} ms = {interval * 1e3:g} ms output interval "
+            f"/ {every} steps",
+            f"                      (the largest step <= {why}",
+            "                      that divides simulation.output.interval, so that every",
+            "                      stored sample falls on a step)"]
 
 
 def register(app: typer.Typer) -> None:
