@@ -228,13 +228,32 @@ def summary(run_file: Path | str, start: float | None = None) -> dict:
     return summarize(run_file, start)
 
 
-def plot(run_file: Path | str, output: Path | str | None = None) -> Path:
+def plot(run_file: Path | str, output: Path | str | None = None, *,
+         start: float | str | None = None, end: float | str | None = None) -> Path:
     """The standard figure of a run (PRODUCT.md `drillsim plot`), by default RUN.png next
-    to the run file; returns the path written."""
+    to the run file, over [start, end] (s, or strings with units, '30 s', '1 min';
+    default the whole run); returns the path written."""
     from drillsim.plot import plot_run
 
+    window = [_time_option(value, option) for value, option in
+              ((start, "--from"), (end, "--to"))]
     run_file = Path(run_file)
-    return plot_run(run_file, output if output is not None else run_file.with_suffix(".png"))
+    return plot_run(run_file, output if output is not None else run_file.with_suffix(".png"),
+                    *window)
+
+
+def _time_option(value: float | str | None, option: str) -> float | None:
+    """A time option (number in s or a string with units) in s; ConfigError (exit 2)
+    naming the option otherwise."""
+    if value is None:
+        return None
+    try:
+        seconds = to_plan_unit(value, "time")
+    except UnitParseError as exc:
+        raise ConfigError([Problem(option, str(exc))]) from None
+    if seconds < 0:
+        raise ConfigError([Problem(option, f"{value!r} is before the start of the run")])
+    return seconds
 
 
 def init(path: Path | str, *, units: str = "si", overwrite: bool = False) -> Path:
