@@ -182,7 +182,7 @@ def running_mean(t: np.ndarray, values: np.ndarray, span: float) -> np.ndarray:
     if t.size < 3:
         return values.copy()
     dt = float(np.median(np.diff(t)))
-    half = max(1, int(round(0.5 * span / dt))) if dt > 0 else 1
+    half = max(1, round(0.5 * span / dt)) if dt > 0 else 1
     # mean_i = (S_{i+h+1} - S_{i-h}) / (count), S the cumulative sum with S_0 = 0
     total = np.concatenate([[0.0], np.cumsum(values, dtype=float)])
     idx = np.arange(values.size)

@@ -243,7 +243,7 @@ class _Writer:
         default = info.default if info.default is not PydanticUndefined else _MISSING
         if info.default_factory is not None:
             default = info.default_factory()
-        value = given[name] if name in given else default
+        value = given.get(name, default)
         if isinstance(value, BaseModel):
             value = value.model_dump()
         self.describe(indent, info)

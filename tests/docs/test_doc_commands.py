@@ -88,6 +88,7 @@ def split_commands(body: str) -> tuple[list[list[str]], list[str]]:
 def blocks_of(doc: str) -> list[Block]:
     text = (ROOT / doc).read_text(encoding="utf-8")
     blocks: list[Block] = []
+    previous_end = 0
     for match in FENCE.finditer(text):
         language, body = match.group(1), match.group(2)
         line = text.count("\n", 0, match.start()) + 1

@@ -81,6 +81,6 @@ def test_the_quoted_equal_power_ratio(rows):
     """The 0.169 of '20 kN at 20 Hz' in the equal-pulse-power table."""
     wtr = studies.value(rows[(20e3, 20.0)], "weight_transfer_ratio")
     text = TABLE.read_text(encoding="utf-8")
-    assert f"| 146 m | " in text
+    assert "| 146 m | " in text
     line = next(x for x in text.splitlines() if x.startswith("| 146 m | "))
     assert line.rstrip(" |").endswith(f"{wtr:.3f}")
