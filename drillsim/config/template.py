@@ -52,7 +52,7 @@ STARTER: dict = {
                               "inclination": [0.0, 0.0, 90.0, 90.0],
                               "azimuth": [0.0, 0.0, 0.0, 0.0]}},
     "wellbore": [
-        {"type": "cased", "bottom_md": 1100.0, "inner_diameter": 0.2244,
+        {"type": "cased", "bottom_md": 1100.0, "inner_diameter": 0.224409,
          "friction": {"static": 0.24, "kinetic": 0.20}},
         {"type": "open", "bottom_md": 2870.0, "diameter": 0.22225,
          "friction": {"static": 0.30, "kinetic": 0.25}},
