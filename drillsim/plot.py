@@ -208,13 +208,18 @@ TIME_AXES_HOOKS: list[TimeAxesHook] = [shade_phases]
 
 
 def make_figure(path: Path | str, start: float | None = None, end: float | None = None):
-    """The standard figure of a run over [start, end] (s; default the whole run)."""
+    """The standard figure of a run over [start, end] (s; default the whole run). A failed
+    run's last samples may be non-finite: they are drawn as gaps, without a warning."""
+    with np.errstate(invalid="ignore", over="ignore"):
+        return _figure(read_window(path, start, end))
+
+
+def _figure(run: RunWindow):
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    run = read_window(path, start, end)
     shown = [c for c in run.channels if not is_empty(c[1])]
     rows = math.ceil(len(shown) / 2)
     fig = plt.figure(figsize=(12, 2.4 * rows + 3.0), constrained_layout=True)
