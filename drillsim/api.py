@@ -35,7 +35,7 @@ from drillsim.params import build_bundle, hole_depth, normal_force_bundle
 from drillsim.stability import step_limit
 from drillsim.torque_drag import torque_drag as soft_string_torque_drag
 from drillsim.trajectory import trajectory_from_config
-from drillsim.units import UnitParseError, to_plan_unit
+from drillsim.units import UnitNotice, UnitParseError, to_plan_unit
 
 if TYPE_CHECKING:
     from drillsim.agitator_fit import AgitatorFit
@@ -89,7 +89,7 @@ def validate(plan: PlanLike, overrides: Sequence[str] | None = None) -> dict:
     plan = loaded.plan
     trajectory, bundle = _bundle(loaded)
     try:
-        build_model(plan, trajectory, bundle, base_dir=loaded.base_dir)
+        model = build_model(plan, trajectory, bundle, base_dir=loaded.base_dir)
     except ConfigError as exc:
         raise loaded.annotate(exc) from None
     depth = hole_depth(plan)
@@ -120,8 +120,25 @@ def validate(plan: PlanLike, overrides: Sequence[str] | None = None) -> dict:
         "natural_frequencies_torsional": torsional,
         "stable_time_step": limit.stable_time_step,
         "default_time_step": limit.default_dt,
+        **_step_of_run(plan, model, limit),
         **resolved_variants(plan),
     }
+
+
+def _step_of_run(plan, model, limit) -> dict:
+    """The fixed step `run` will take and why (stability.step_of_run); None for LSODA."""
+    from drillsim import layout as L
+    from drillsim.stability import step_of_run
+
+    integ = plan.simulation.integrator
+    interval = plan.simulation.output.interval
+    if integ.method != "fixed":
+        return {"run_time_step": None, "steps_per_output_sample": None,
+                "time_step_target": None, "time_step_source": integ.method,
+                "output_interval": interval}
+    agitator_hz = float(model.SP[L.SP_AG_FREQ]) if model.agitator_node >= 0 else 0.0
+    return {**step_of_run(integ.dt, limit, interval, force=integ.force,
+                          agitator_frequency=agitator_hz), "output_interval": interval}
 
 
 def torque_drag(plan: PlanLike, overrides: Sequence[str] | None = None, *,
@@ -211,13 +228,53 @@ def summary(run_file: Path | str, start: float | None = None) -> dict:
     return summarize(run_file, start)
 
 
-def plot(run_file: Path | str, output: Path | str | None = None) -> Path:
+def plot(run_file: Path | str, output: Path | str | None = None, *,
+         start: float | str | None = None, end: float | str | None = None) -> Path:
     """The standard figure of a run (PRODUCT.md `drillsim plot`), by default RUN.png next
-    to the run file; returns the path written."""
+    to the run file, over [start, end] (s, or strings with units, '30 s', '1 min';
+    default the whole run); returns the path written."""
     from drillsim.plot import plot_run
 
+    window = [_time_option(value, option) for value, option in
+              ((start, "--from"), (end, "--to"))]
     run_file = Path(run_file)
-    return plot_run(run_file, output if output is not None else run_file.with_suffix(".png"))
+    return plot_run(run_file, output if output is not None else run_file.with_suffix(".png"),
+                    *window)
+
+
+def _time_option(value: float | str | None, option: str) -> float | None:
+    """A time option (number in s or a string with units) in s; ConfigError (exit 2)
+    naming the option otherwise."""
+    if value is None:
+        return None
+    try:
+        seconds = to_plan_unit(value, "time")
+    except UnitParseError as exc:
+        raise ConfigError([Problem(option, str(exc))]) from None
+    if seconds < 0:
+        raise ConfigError([Problem(option, f"{value!r} is before the start of the run")])
+    return seconds
+
+
+def init(path: Path | str, *, units: str = "si", overwrite: bool = False) -> Path:
+    """Write the starter plan (PRODUCT.md `drillsim init`): every field of the schema
+    with its default, unit and source (drillsim.config.template), `units` 'si' or
+    'field' (ft, in, ppg, klbf). OutputError (exit code 2) for an existing file without
+    `overwrite`, a missing folder or an unknown unit system; returns the path written."""
+    from drillsim.config.template import UNIT_SYSTEMS, plan_template
+
+    path = Path(path)
+    if units not in UNIT_SYSTEMS:
+        raise OutputError(f"--units {units!r}: use one of {', '.join(UNIT_SYSTEMS)}")
+    if path.exists() and not overwrite:
+        raise OutputError(f"{path} exists; use --overwrite to replace it")
+    if path.is_dir():
+        raise OutputError(f"{path} is a folder; give the plan file to write")
+    parent = path.parent if str(path.parent) else Path(".")
+    if not parent.is_dir():
+        raise OutputError(f"{path}: folder {parent} does not exist")
+    path.write_text(plan_template(units), encoding="utf-8")
+    return path
 
 
 def _check_plot_folder(figure: Path | str | None) -> None:
@@ -556,6 +613,7 @@ def sweep(study: Path | str, *, workers: int | None = None, scheduler: str | Non
 
 
 __all__ = [
-    "load", "validate", "torque_drag", "torque_and_drag", "run", "summary", "plot",
+    "load", "validate", "torque_drag", "torque_and_drag", "run", "summary", "plot", "init",
     "tune_friction", "fit_agitator", "sweep", "RunReport", "AgitatorReport", "SweepReport",
+    "UnitNotice",
 ]
