@@ -37,6 +37,7 @@ from drillsim.kernels.friction_laws import (
     FRICTION_LAW_STRIBECK,
     FRICTION_LAW_THRESHOLD,
 )
+from drillsim.lumping import NOT_BHA_TYPES, lumped_sections, lumped_segments
 from drillsim.segments import G_ACCEL, SegmentBundle
 from drillsim.trajectory import Trajectory, trajectory_from_config
 from drillsim.units import DEG_TO_RAD, RPM_TO_RAD_S
@@ -212,6 +213,8 @@ def build_bundle(plan: WellPlan, trajectory: Trajectory, depth: float | None = N
             rows.append([comp, float(a), float(b), float(b - a)])
     if not rows:
         raise ValueError("the string has no tubular above the bit")
+    if plan.simulation.lump_short_components:
+        return _lumped_bundle(plan, trajectory, placed, bit, seg_len)
     extra_mass = 0.0
     extra_inertia = 0.0
     if bit is not None:
@@ -233,23 +236,6 @@ def build_bundle(plan: WellPlan, trajectory: Trajectory, depth: float | None = N
     E = np.array([r[0].youngs_modulus for r in rows])
     G = np.array([r[0].shear_modulus for r in rows])
     rho = np.array([r[0].density for r in rows])
-
-    top = trajectory.at(md_top)
-    bottom = trajectory.at(md_bottom)
-    mid = trajectory.at(0.5 * (md_top + md_bottom))
-    t_top = trajectory.unit_tangent(md_top)
-    t_bot = trajectory.unit_tangent(md_bottom)
-    cos_dl = np.clip(np.einsum("ij,ij->i", t_top, t_bot), -1.0, 1.0)
-    cross = np.linalg.norm(np.cross(t_top, t_bot), axis=1)
-    dogleg = np.arctan2(cross, cos_dl)
-
-    inc_top = np.asarray(top.inc_deg) * DEG_TO_RAD
-    inc_bot = np.asarray(bottom.inc_deg) * DEG_TO_RAD
-    azi_top = np.asarray(top.azi_deg) * DEG_TO_RAD
-    azi_bot = np.asarray(bottom.azi_deg) * DEG_TO_RAD
-    # azimuth is undefined on a vertical station: take the other end's
-    azi_top = np.where(inc_top < 1e-9, azi_bot, azi_top)
-    azi_bot = np.where(inc_bot < 1e-9, azi_top, azi_bot)
 
     # A = pi/4 (OD^2 - ID^2);  I_p = pi/32 (OD^4 - ID^4)
     area = np.pi / 4 * (od**2 - bore**2)
@@ -285,6 +271,37 @@ def build_bundle(plan: WellPlan, trajectory: Trajectory, depth: float | None = N
                     mass=mass, inertia=inertia, axial_stiffness=k_axial,
                     torsional_stiffness=k_torsion, buoyed_weight=weight_buoyed)
 
+    return _finish_bundle(plan, trajectory, bit, dict(
+        md_top=md_top, md_bottom=md_bottom, length=span,
+        od=od, id=bore, area=area, polar_moment=polar, contact_radius=r_c,
+        mass=mass, mass_steel=mass_steel, inertia=inertia, k_axial=k_axial, k_torsion=k_torsion,
+        weight_air=weight_air, weight_buoyed=weight_buoyed, component_index=comp_index,
+        segment_youngs_modulus=E, segment_shear_modulus=G, segment_density=rho))
+
+
+def _finish_bundle(plan: WellPlan, trajectory: Trajectory, bit, fields: dict) -> SegmentBundle:
+    """The bundle of the segments' own fields (section, mass, springs, weight): their
+    geometry on the trajectory, the hole section and friction at their mid depth."""
+    md_top, md_bottom, od = fields["md_top"], fields["md_bottom"], fields["od"]
+    rho_s = plan.material.density
+    rho_f = plan.fluid.density
+    top = trajectory.at(md_top)
+    bottom = trajectory.at(md_bottom)
+    mid = trajectory.at(0.5 * (md_top + md_bottom))
+    t_top = trajectory.unit_tangent(md_top)
+    t_bot = trajectory.unit_tangent(md_bottom)
+    cos_dl = np.clip(np.einsum("ij,ij->i", t_top, t_bot), -1.0, 1.0)
+    cross = np.linalg.norm(np.cross(t_top, t_bot), axis=1)
+    dogleg = np.arctan2(cross, cos_dl)
+
+    inc_top = np.asarray(top.inc_deg) * DEG_TO_RAD
+    inc_bot = np.asarray(bottom.inc_deg) * DEG_TO_RAD
+    azi_top = np.asarray(top.azi_deg) * DEG_TO_RAD
+    azi_bot = np.asarray(bottom.azi_deg) * DEG_TO_RAD
+    # azimuth is undefined on a vertical station: take the other end's
+    azi_top = np.where(inc_top < 1e-9, azi_bot, azi_top)
+    azi_bot = np.where(inc_bot < 1e-9, azi_top, azi_bot)
+
     sections = [_section_at(plan, m) for m in 0.5 * (md_top + md_bottom)]
     hole = np.array([section_diameter(s) for s in sections])
     cased = np.array([1.0 if s.type == "cased" else 0.0 for s in sections])
@@ -292,15 +309,11 @@ def build_bundle(plan: WellPlan, trajectory: Trajectory, depth: float | None = N
     law = np.array([section_friction_law(s) for s in sections]).reshape(-1, 4)
 
     return SegmentBundle(
-        md_top=md_top, md_bottom=md_bottom, length=span,
         inc_top=inc_top, inc_bottom=inc_bot, inc_mean=np.asarray(mid.inc_deg) * DEG_TO_RAD,
         azi_top=azi_top, azi_bottom=azi_bot, azi_mean=np.asarray(mid.azi_deg) * DEG_TO_RAD,
         dinc=inc_bot - inc_top, dazi=_wrap_pi(azi_bot - azi_top), dogleg=dogleg,
         tvd_bottom=np.asarray(bottom.tvd, dtype=float),
-        od=od, id=bore, area=area, polar_moment=polar, contact_radius=r_c,
         hole_diameter=hole, cased=cased, mu_static=fr[:, 0].copy(), mu_kinetic=fr[:, 1].copy(),
-        mass=mass, mass_steel=mass_steel, inertia=inertia, k_axial=k_axial, k_torsion=k_torsion,
-        weight_air=weight_air, weight_buoyed=weight_buoyed, component_index=comp_index,
         component_types=[c.type for c in plan.string],
         fluid_density=rho_f, fluid_viscosity=plan.fluid.viscosity,
         youngs_modulus=plan.material.youngs_modulus,
@@ -309,8 +322,53 @@ def build_bundle(plan: WellPlan, trajectory: Trajectory, depth: float | None = N
         bit_diameter=float(bit.od) if bit is not None else float(od[-1]),
         friction_law=law[:, 0].copy(), stribeck_speed=law[:, 1].copy(),
         stribeck_exponent=law[:, 2].copy(), threshold_speed=law[:, 3].copy(),
-        segment_youngs_modulus=E, segment_shear_modulus=G, segment_density=rho,
+        **fields,
     )
+
+
+def _lumped_bundle(plan: WellPlan, trajectory: Trajectory, placed: list, bit,
+                   seg_len: float) -> SegmentBundle:
+    """The bundle with the components shorter than LUMP_FRACTION x seg_len lumped into
+    the neighbouring segment (drillsim.lumping); the bit joins the last node as in
+    build_bundle."""
+    rho_s = plan.material.density
+    rho_f = plan.fluid.density
+    shock = {index: float(component.stiffness) for index, component in enumerate(plan.string)
+             if component.type == "shock_tool" and getattr(component, "stiffness", None)}
+    tubulars = [c for c in placed if c.type != "bit"]
+    sec = lumped_sections(lumped_segments(tubulars, seg_len), rho_f,
+                          plan.simulation.internal_mud_inertia, G_ACCEL, shock)
+    md_bottom = sec.md_bottom.copy()
+    mass_steel = sec.mass_steel.copy()
+    mass = sec.mass_steel + sec.mud_inside
+    inertia = sec.inertia.copy()
+    weight_air = sec.weight_air.copy()
+    weight_buoyed = sec.weight_buoyed.copy()
+    bha = sec.bha_mass.copy()
+    if bit is not None:
+        md_bottom[-1] = bit.md_bottom  # the last segment's span reaches the bit face
+        extra_mass = bit.linear_mass * (bit.md_bottom - bit.md_top)
+        mass[-1] += extra_mass
+        mass_steel[-1] += extra_mass
+        # J = m r^2 / 2 of a disc of the bit radius
+        inertia[-1] += 0.5 * extra_mass * (bit.od / 2) ** 2
+        # the bit's weight with the plan material's buoyancy factor
+        bit_air = extra_mass * G_ACCEL
+        weight_air[-1] += bit_air
+        weight_buoyed[-1] += bit_air * (1.0 - rho_f / rho_s)
+        if tubulars[-1].type not in NOT_BHA_TYPES:
+            bha[-1] += extra_mass
+    _check_segments(plan, sec.component_index, sec.md_top, md_bottom, sec.stiffness_length,
+                    mass=mass, inertia=inertia, axial_stiffness=sec.k_axial,
+                    torsional_stiffness=sec.k_torsion, buoyed_weight=weight_buoyed)
+    return _finish_bundle(plan, trajectory, bit, dict(
+        md_top=sec.md_top, md_bottom=md_bottom, length=md_bottom - sec.md_top,
+        od=sec.od, id=sec.bore, area=sec.area, polar_moment=sec.polar,
+        contact_radius=sec.contact_radius, mass=mass, mass_steel=mass_steel, inertia=inertia,
+        k_axial=sec.k_axial, k_torsion=sec.k_torsion, weight_air=weight_air,
+        weight_buoyed=weight_buoyed, component_index=sec.component_index,
+        segment_youngs_modulus=sec.youngs_modulus, segment_shear_modulus=sec.shear_modulus,
+        segment_density=sec.density, segment_bha_mass=bha))
 
 
 def _check_segments(plan: WellPlan, comp_index, md_top, md_bottom, stiff_len, **arrays) -> None:

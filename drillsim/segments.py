@@ -82,6 +82,9 @@ class SegmentBundle:
     segment_youngs_modulus: np.ndarray | None = None  # Pa, in k_a = E A / L
     segment_shear_modulus: np.ndarray | None = None  # Pa, in k_t = G I_p / L
     segment_density: np.ndarray | None = None  # kg/m3, in m' = rho A, J and the buoyancy
+    # kg, the mass of the BHA components in each node (a lumped segment spans pipe and
+    # tools, drillsim.lumping); None: the node's mass where its component is of the BHA
+    segment_bha_mass: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         n = self.n

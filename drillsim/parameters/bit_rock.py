@@ -21,6 +21,10 @@ BHA_EXCLUDED = ("drill_pipe", "hwdp")
 
 def bha_mass(bundle: SegmentBundle) -> float:
     """Mass of the BHA (every node not of BHA_EXCLUDED; the bit node if there is none), kg."""
+    if bundle.segment_bha_mass is not None:
+        # lumped segments: the BHA pieces of each node
+        mass = float(np.sum(bundle.segment_bha_mass))
+        return mass if mass > 0 else float(bundle.mass[-1])
     types = bundle.component_types
     mass = float(sum(m for m, ci in zip(bundle.mass, bundle.component_index)
                      if types[ci] not in BHA_EXCLUDED))
