@@ -245,6 +245,7 @@ def _run(loaded, output: Path, progress, duration, stop: _StopSignals,
             m = min(chunk_samples, n_total - done)
             t_chunk = _time.perf_counter()
             chunk = solver.run_chunk(m)
+            computed = _time.perf_counter() - t_chunk
             write(chunk)
             done += len(chunk.time)
             if len(chunk.time):
@@ -265,11 +266,14 @@ def _run(loaded, output: Path, progress, duration, stop: _StopSignals,
                         f"try a smaller simulation.integrator.dt", time=t_fail,
                         node=chunk.node)
                 break
-            elapsed = _time.perf_counter() - t_chunk
+            # the rate of the computation alone: an append costs milliseconds whatever its
+            # size, so a rate that counted it would keep the first chunks small and many;
+            # at most 64 x the last chunk, as a tiny first chunk times the rate roughly
+            elapsed = computed
             if elapsed > 0:
                 # aim for chunk_wall_target of wall time per chunk
                 rate = m / elapsed
-                chunk_samples = int(min(max(1, rate * chunk_wall_target), 5000))
+                chunk_samples = int(min(max(1, rate * chunk_wall_target), 5000, 64 * m))
             if progress is not None:
                 progress(done * interval, duration)
     except OSError as exc:
