@@ -192,10 +192,13 @@ def main() -> None:
                         help="also run the speed cases on git revision REV, side by side")
     parser.add_argument("--repeats", type=int, default=3,
                         help="with --against: interleaved repeats, the best of each counts")
+    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                        help="with --against: a plan override for this tree's runs only "
+                        "(a key REV may not know), e.g. simulation.lump_short_components=true")
     args = parser.parse_args()
     env = dict(os.environ, NUMBA_NUM_THREADS="1")
     if args.against:
-        side_by_side(args.against, env, args.duration, args.repeats, args.json)
+        side_by_side(args.against, env, args.duration, args.repeats, args.json, args.set)
         return
     results: dict = {"machine": machine(), "duration": args.duration}
     if args.section in ("all", "responsiveness"):
@@ -272,8 +275,10 @@ def export_revision(rev: str, into: Path) -> Path:
     return tree
 
 
-def side_by_side(rev: str, env: dict, duration: float, repeats: int, as_json: bool) -> None:
-    """The speed cases on this tree and on REV, interleaved, best of `repeats` each."""
+def side_by_side(rev: str, env: dict, duration: float, repeats: int, as_json: bool,
+                 this_overrides: list[str] | None = None) -> None:
+    """The speed cases on this tree and on REV, interleaved, best of `repeats` each;
+    `this_overrides` (KEY=VALUE) apply to this tree's runs only."""
     label = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", rev],
                            capture_output=True, text=True, check=False).stdout.strip() or rev
     with tempfile.TemporaryDirectory() as tmp:
@@ -287,13 +292,15 @@ def side_by_side(rev: str, env: dict, duration: float, repeats: int, as_json: bo
                               NUMBA_CACHE_DIR=str(tmp_path / f"numba-{name}"))
         out = str(tmp_path / "bench.h5")
         best: dict = {}
+        extra = {name: list(this_overrides or []) if name == "this" else [] for name in trees}
         for name in trees:  # compile once per tree, outside the timing
-            run_py(RUN_ONE, str(PLAN), "30", "0.05", out, "drilling", env=envs[name])
+            run_py(RUN_ONE, str(PLAN), "30", "0.05", out, "drilling", *extra[name],
+                   env=envs[name])
         for _ in range(repeats):
             for seg, mode in SPEED_CASES:
                 for name in trees:
                     r = json.loads(run_py(RUN_ONE, str(PLAN), seg, str(duration), out, mode,
-                                          env=envs[name]))
+                                          *extra[name], env=envs[name]))
                     key = (seg, mode, name)
                     if key not in best or r["steps_per_s"] > best[key]["steps_per_s"]:
                         best[key] = r
@@ -304,17 +311,23 @@ def side_by_side(rev: str, env: dict, duration: float, repeats: int, as_json: bo
                      "this_realtime_factor": this["realtime_factor"],
                      f"{label}_realtime_factor": that["realtime_factor"],
                      "this_dt": this["dt"], f"{label}_dt": that["dt"],
+                     "this_ns_per_node_step": this["ns_per_node_step"],
+                     f"{label}_ns_per_node_step": that["ns_per_node_step"],
                      "speedup": this["realtime_factor"] / that["realtime_factor"]})
     if as_json:
         print(json.dumps({"machine": machine(), "against": label, "duration": duration,
                           "repeats": repeats, "cases": rows}, indent=2))
         return
     print(f"machine: {machine()}; this tree against {label}, {duration:g} s simulated, "
-          f"best of {repeats}")
-    print(f"{'case':<34}{'nodes':>6}{'RT x this':>11}{'RT x ' + label:>14}{'ratio':>8}")
+          f"best of {repeats}" + (f"; this tree with {' '.join(this_overrides)}"
+                                  if this_overrides else ""))
+    print(f"{'case':<34}{'nodes':>6}{'RT x this':>11}{'RT x ' + label:>14}{'ratio':>8}"
+          f"{'dt ms this':>12}{'dt ' + label:>12}{'ns/node-step this':>19}{label:>9}")
     for row in rows:
         print(f"{row['case']:<34}{row['nodes']:>6}{row['this_realtime_factor']:>11.0f}"
-              f"{row[f'{label}_realtime_factor']:>14.0f}{row['speedup']:>8.2f}")
+              f"{row[f'{label}_realtime_factor']:>14.0f}{row['speedup']:>8.2f}"
+              f"{1e3 * row['this_dt']:>12.3f}{1e3 * row[f'{label}_dt']:>12.3f}"
+              f"{row['this_ns_per_node_step']:>19.1f}{row[f'{label}_ns_per_node_step']:>9.1f}")
 
 
 LAW_OVERRIDES = {
