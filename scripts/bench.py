@@ -55,7 +55,9 @@ t_load = time.perf_counter()
 short = load_plan(plan, overrides + ["simulation.duration=0.02"])
 simulation.run(short, Path(out), overwrite=True)
 t_compiled = time.perf_counter()
+cpu0 = time.process_time()
 result = simulation.run(loaded, Path(out), overwrite=True)
+cpu = time.process_time() - cpu0
 peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
 model = simulation.prepare(loaded)
 print(json.dumps({
@@ -68,6 +70,7 @@ print(json.dumps({
     "ns_per_node_step": 1e9 * result.wall_time * result.dt / (result.simulated_time * result.n_nodes),
     "first_call_s": t_compiled - t_load, "import_and_load_s": t_load - t0,
     "peak_memory_mb": peak,
+    "cpu_s": cpu, "realtime_factor_cpu": result.simulated_time / cpu,
     "energy_relative_residual": result.energy["relative_residual"],
 }))
 """
@@ -303,7 +306,12 @@ def side_by_side(rev: str, env: dict, duration: float, repeats: int, as_json: bo
                                           *extra[name], env=envs[name]))
                     key = (seg, mode, name)
                     if key not in best or r["steps_per_s"] > best[key]["steps_per_s"]:
-                        best[key] = r
+                        best[key] = dict(r, realtime_factor_cpu=max(
+                            r["realtime_factor_cpu"],
+                            best.get(key, r)["realtime_factor_cpu"]))
+                    else:  # the best CPU figure is kept on its own
+                        best[key]["realtime_factor_cpu"] = max(
+                            best[key]["realtime_factor_cpu"], r["realtime_factor_cpu"])
     rows = []
     for seg, mode in SPEED_CASES:
         this, that = best[(seg, mode, "this")], best[(seg, mode, label)]
@@ -313,7 +321,10 @@ def side_by_side(rev: str, env: dict, duration: float, repeats: int, as_json: bo
                      "this_dt": this["dt"], f"{label}_dt": that["dt"],
                      "this_ns_per_node_step": this["ns_per_node_step"],
                      f"{label}_ns_per_node_step": that["ns_per_node_step"],
-                     "speedup": this["realtime_factor"] / that["realtime_factor"]})
+                     "speedup": this["realtime_factor"] / that["realtime_factor"],
+                     # CPU seconds of the whole simulation.run (model build and file
+                     # included): steadier than wall time on a loaded machine
+                     "speedup_cpu": this["realtime_factor_cpu"] / that["realtime_factor_cpu"]})
     if as_json:
         print(json.dumps({"machine": machine(), "against": label, "duration": duration,
                           "repeats": repeats, "cases": rows}, indent=2))
@@ -322,12 +333,14 @@ def side_by_side(rev: str, env: dict, duration: float, repeats: int, as_json: bo
           f"best of {repeats}" + (f"; this tree with {' '.join(this_overrides)}"
                                   if this_overrides else ""))
     print(f"{'case':<34}{'nodes':>6}{'RT x this':>11}{'RT x ' + label:>14}{'ratio':>8}"
-          f"{'dt ms this':>12}{'dt ' + label:>12}{'ns/node-step this':>19}{label:>9}")
+          f"{'dt ms this':>12}{'dt ' + label:>12}{'ns/node-step this':>19}{label:>9}"
+          f"{'CPU ratio':>11}")
     for row in rows:
         print(f"{row['case']:<34}{row['nodes']:>6}{row['this_realtime_factor']:>11.0f}"
               f"{row[f'{label}_realtime_factor']:>14.0f}{row['speedup']:>8.2f}"
               f"{1e3 * row['this_dt']:>12.3f}{1e3 * row[f'{label}_dt']:>12.3f}"
-              f"{row['this_ns_per_node_step']:>19.1f}{row[f'{label}_ns_per_node_step']:>9.1f}")
+              f"{row['this_ns_per_node_step']:>19.1f}{row[f'{label}_ns_per_node_step']:>9.1f}"
+              f"{row['speedup_cpu']:>11.2f}")
 
 
 LAW_OVERRIDES = {
