@@ -33,6 +33,7 @@ from drillsim.model import resolved_variants
 from drillsim.modes import axial_frequencies, torsional_frequencies
 from drillsim.params import build_bundle, hole_depth, normal_force_bundle
 from drillsim.stability import step_limit
+from drillsim.torque_drag import buckling_for_operation, buckling_json, lockup_wob
 from drillsim.torque_drag import torque_drag as soft_string_torque_drag
 from drillsim.trajectory import trajectory_from_config
 from drillsim.units import UnitParseError, to_plan_unit
@@ -77,7 +78,8 @@ def validate(plan: PlanLike, overrides: Sequence[str] | None = None) -> dict:
     Keys: name, hole_depth_md, tvd/north/east_at_hole_depth, max_dogleg_severity
     (deg/30 m), bit_depth, string_length, n_segments, string_weight_air/_buoyed,
     static_hookload, natural_frequencies_axial/_torsional (Hz, lowest five),
-    stable_time_step, default_time_step.
+    stable_time_step, default_time_step, buckling (the buckled intervals of the static
+    case of the plan's operation: `torque_drag.buckling_for_operation`).
 
     Builds the dynamic model too, so inputs that validate field by field but cannot run
     (a motor without flow, an unreachable WOB set point, a top drive without an operating
@@ -103,6 +105,9 @@ def validate(plan: PlanLike, overrides: Sequence[str] | None = None) -> dict:
         raise ConfigError([Problem("string", str(exc))], str(loaded.path)) from None
     static = soft_string_torque_drag(normal_force_bundle(plan, bundle),
                                      block_weight=plan.rig.block_weight)
+    buckling = buckling_for_operation(normal_force_bundle(plan, bundle),
+                                      plan.operation.mode, plan.operation.wob_setpoint,
+                                      plan.rig.block_weight, plan.simulation.buckling)
     return {
         "name": plan.name,
         "hole_depth_md": depth,
@@ -120,6 +125,7 @@ def validate(plan: PlanLike, overrides: Sequence[str] | None = None) -> dict:
         "natural_frequencies_torsional": torsional,
         "stable_time_step": limit.stable_time_step,
         "default_time_step": limit.default_dt,
+        "buckling": buckling,
         **resolved_variants(plan),
     }
 
@@ -132,17 +138,31 @@ def torque_drag(plan: PlanLike, overrides: Sequence[str] | None = None, *,
     numbers or strings with units ('60 kN', '3 kN*m'). Keys: pick_up_hookload,
     slack_off_hookload, rotating_hookload, off_bottom_torque, wob, tob, and along the
     string md, axial_force_pick_up, axial_force_slack_off, axial_force_rotating,
-    torque_rotating (lists, top to bottom).
+    torque_rotating (lists, top to bottom), and `buckling` (the slack-off, or sliding
+    on bottom with `wob`, against the critical loads: `torque_drag.buckling_json`).
+    A negative `wob`, or one above the lock-up WOB, raises ConfigError naming --wob.
     """
     try:
         wob_n = to_plan_unit(wob, "force")
         tob_nm = to_plan_unit(tob, "torque")
     except UnitParseError as exc:
         raise ConfigError([Problem("--wob/--tob", str(exc))]) from None
+    if not wob_n >= 0.0:
+        raise ConfigError([Problem("--wob", f"must be >= 0 (compression at the bit), got "
+                                            f"{wob_n / 1e3:g} kN")])
     loaded = load(plan, overrides)
     _, bundle = _bundle(loaded)
-    r = soft_string_torque_drag(normal_force_bundle(loaded.plan, bundle), wob=wob_n,
-                                tob=tob_nm, block_weight=loaded.plan.rig.block_weight)
+    model = normal_force_bundle(loaded.plan, bundle)
+    buckling = loaded.plan.simulation.buckling
+    block_weight = loaded.plan.rig.block_weight
+    lockup = lockup_wob(model, block_weight, buckling=buckling)
+    if wob_n > lockup:
+        raise ConfigError([Problem("--wob", (
+            f"{wob_n / 1e3:.1f} kN is more than the string can deliver by slacking off: "
+            f"it locks up at {lockup / 1e3:.1f} kN on the bit (simulation.buckling: "
+            f"{buckling})"))])
+    r = soft_string_torque_drag(model, wob=wob_n, tob=tob_nm, block_weight=block_weight,
+                                buckling=buckling)
     return {
         "pick_up_hookload": float(r.pick_up_hookload),
         "slack_off_hookload": float(r.slack_off_hookload),
@@ -155,6 +175,7 @@ def torque_drag(plan: PlanLike, overrides: Sequence[str] | None = None, *,
         "axial_force_slack_off": r.axial_force_slack_off.tolist(),
         "axial_force_rotating": r.axial_force_rotating.tolist(),
         "torque_rotating": r.torque_rotating.tolist(),
+        "buckling": buckling_json(r.buckling, lockup),
     }
 
 

@@ -15,7 +15,9 @@ COMMAND_NAME = "torque-drag"
 def torque_drag(
     plan: Path = typer.Argument(..., help="Well plan YAML."),
     set_: Optional[List[str]] = typer.Option(None, "--set", help=SET_HELP),
-    wob: str = typer.Option("0", help="Weight on bit for the on-bottom case, e.g. '60 kN'."),
+    wob: str = typer.Option("0", help=(
+        "Weight on bit for the on-bottom case, e.g. '150 kN': the slack-off becomes "
+        "sliding on bottom, checked for buckling and against the lock-up WOB.")),
     tob: str = typer.Option("0", help="Torque on bit, e.g. '3 kN*m'."),
     as_json: bool = typer.Option(False, "--json", help="Print one JSON object on stdout."),
 ):
@@ -37,7 +39,26 @@ def torque_drag(
         f"pick-up hookload     {data['pick_up_hookload'] / 1e3:9.1f} kN\n"
         f"slack-off hookload   {data['slack_off_hookload'] / 1e3:9.1f} kN\n"
         f"rotating hookload    {data['rotating_hookload'] / 1e3:9.1f} kN\n"
-        f"off-bottom torque    {data['off_bottom_torque'] / 1e3:9.2f} kN m"
+        f"off-bottom torque    {data['off_bottom_torque'] / 1e3:9.2f} kN m\n"
+        + format_buckling(data["buckling"], "slack-off" if data["wob"] == 0 else
+                          f"sliding, WOB {data['wob'] / 1e3:.1f} kN")
+    )
+
+
+def format_intervals(intervals: list) -> str:
+    """'1367.8-1815.5 m, ...' or 'none'."""
+    if not intervals:
+        return "none"
+    return ", ".join(f"{top:.1f}-{bottom:.1f} m" for top, bottom in intervals)
+
+
+def format_buckling(buckling: dict, case: str) -> str:
+    """The readable buckling lines of a torque-drag or validate result."""
+    return (
+        f"buckling ({case})\n"
+        f"  sinusoidal         {format_intervals(buckling['sinusoidal_intervals'])}\n"
+        f"  helical            {format_intervals(buckling['helical_intervals'])}\n"
+        f"  lock-up WOB        {buckling['lockup_wob'] / 1e3:9.1f} kN"
     )
 
 

@@ -49,6 +49,11 @@ def format_validation(data: dict) -> str:
         f"  stable time step    {data['stable_time_step'] * 1e3:.3f} ms "
         f"(default dt {data['default_time_step'] * 1e3:.3f} ms)",
     ]
+    if "buckling" in data:
+        from drillsim.cli.torque_drag import format_buckling
+
+        lines += ["  " + line for line in
+                  format_buckling(data["buckling"], data["buckling"]["case"]).splitlines()]
     return "\n".join(lines)
 
 
