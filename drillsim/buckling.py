@@ -232,3 +232,4 @@ def buckled_intervals(md_points, axial_force, critical_load) -> list[list[float]
         else:
             intervals.append([float(top), float(bottom)])
     return intervals
+

@@ -117,7 +117,7 @@ class RunWriter:
             # along-string histories in float32 (7 digits): half the size, no compression
             # cost in the run loop; the scalar channels stay float64
             writer._create(f, name, (0, n), (None, n), (chunk, n), units, desc,
-                           dtype="i1" if name.endswith("stuck") else "f4")
+                           dtype="i1" if name.endswith(("stuck", "buckling")) else "f4")
         f.close()
         return writer
 

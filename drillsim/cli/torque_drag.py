@@ -40,24 +40,24 @@ def torque_drag(
         f"slack-off hookload   {data['slack_off_hookload'] / 1e3:9.1f} kN\n"
         f"rotating hookload    {data['rotating_hookload'] / 1e3:9.1f} kN\n"
         f"off-bottom torque    {data['off_bottom_torque'] / 1e3:9.2f} kN m\n"
-        + format_buckling(data["buckling"], "slack-off" if data["wob"] == 0 else
-                          f"sliding, WOB {data['wob'] / 1e3:.1f} kN")
+        + buckling_text(data["buckling"], "slack-off" if data["wob"] == 0 else
+                        f"sliding, WOB {data['wob'] / 1e3:.1f} kN")
     )
 
 
-def format_intervals(intervals: list) -> str:
+def intervals_text(intervals: list) -> str:
     """'1367.8-1815.5 m, ...' or 'none'."""
     if not intervals:
         return "none"
     return ", ".join(f"{top:.1f}-{bottom:.1f} m" for top, bottom in intervals)
 
 
-def format_buckling(buckling: dict, case: str) -> str:
+def buckling_text(buckling: dict, case: str) -> str:
     """The readable buckling lines of a torque-drag or validate result."""
     return (
         f"buckling ({case})\n"
-        f"  sinusoidal         {format_intervals(buckling['sinusoidal_intervals'])}\n"
-        f"  helical            {format_intervals(buckling['helical_intervals'])}\n"
+        f"  sinusoidal         {intervals_text(buckling['sinusoidal_intervals'])}\n"
+        f"  helical            {intervals_text(buckling['helical_intervals'])}\n"
         f"  lock-up WOB        {buckling['lockup_wob'] / 1e3:9.1f} kN"
     )
 

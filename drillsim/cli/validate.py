@@ -50,11 +50,26 @@ def format_validation(data: dict) -> str:
         f"(default dt {data['default_time_step'] * 1e3:.3f} ms)",
     ]
     if "buckling" in data:
-        from drillsim.cli.torque_drag import format_buckling
-
         lines += ["  " + line for line in
-                  format_buckling(data["buckling"], data["buckling"]["case"]).splitlines()]
+                  buckling_text(data["buckling"], data["buckling"]["case"]).splitlines()]
     return "\n".join(lines)
+
+
+def intervals_text(intervals: list) -> str:
+    """'1367.8-1815.5 m, ...' or 'none'."""
+    if not intervals:
+        return "none"
+    return ", ".join(f"{top:.1f}-{bottom:.1f} m" for top, bottom in intervals)
+
+
+def buckling_text(buckling: dict, case: str) -> str:
+    """The readable buckling lines of a torque-drag or validate result."""
+    return (
+        f"buckling ({case})\n"
+        f"  sinusoidal         {intervals_text(buckling['sinusoidal_intervals'])}\n"
+        f"  helical            {intervals_text(buckling['helical_intervals'])}\n"
+        f"  lock-up WOB        {buckling['lockup_wob'] / 1e3:9.1f} kN"
+    )
 
 
 def register(app: typer.Typer) -> None:

@@ -33,6 +33,10 @@ COUPLING_INDEPENDENT = 1.0  # axial and tangential 1-D elements, each with mu N
 NF_TENSION_ABOVE = 0.0  # the spring above the node
 NF_TENSION_AVERAGE = 1.0  # the mean of the springs above and below
 
+# simulation.buckling (SP_BUCKLING): the contact force of a buckled segment
+BUCKLING_NONE = 0.0  # soft-string normal force only
+BUCKLING_HELICAL_CONTACT = 1.0  # + Mitchell's helical contact force (kernels/buckling.py)
+
 # SP_BLOCK_MODE (drawworks)
 BLOCK_HOLD = 0.0
 BLOCK_VELOCITY = 1.0  # constant velocity SP_BLOCK_SPEED after the ramp
@@ -49,3 +53,4 @@ TD_MODELS = {"prescribed": TD_PRESCRIBED, "induction": TD_INDUCTION}
 TD_CONTROLS = {"none": CONTROL_NONE, "pi": CONTROL_PI, "soft_torque": CONTROL_SOFT_TORQUE}
 COUPLINGS = {"resultant": COUPLING_RESULTANT, "independent": COUPLING_INDEPENDENT}
 NF_TENSIONS = {"above": NF_TENSION_ABOVE, "average": NF_TENSION_AVERAGE}
+BUCKLINGS = {"none": BUCKLING_NONE, "helical_contact": BUCKLING_HELICAL_CONTACT}

@@ -115,6 +115,8 @@ from drillsim.layout import (
     NP_CV,
     NP_DAZI,
     NP_DINC,
+    NP_KHEL,
+    NP_FHEL,
     NP_J,
     NP_M,
     NP_MUK,
@@ -296,7 +298,7 @@ def evaluate(t, y, NP, SP, dy, f, tau, aux, g):
         wi = y[3 * n + i]
         W = NP[NP_W, i]
         N = wall_normal_force(wall, f[i], f[i + 1], W, NP[NP_SIN, i], NP[NP_DINC, i],
-                              NP[NP_DAZI, i])
+                              NP[NP_DAZI, i], NP[NP_FHEL, i], NP[NP_KHEL, i])
         rc = NP[NP_RC, i]
         fa, ft, ga, gt = wall_friction_smooth(wall, vi, wi, N, rc, NP[NP_MUS, i],
                                               NP[NP_MUK, i], NP[NP_LAW, i],
@@ -444,7 +446,8 @@ def outputs(t, y, NP, SP, out_col, onode_col):
         if NP[NP_LAW, i] != FRICTION_LAW_ELEMENT:
             # the laws' output reads the force itself: F = mu_k N g
             N = wall_normal_force(wall, f[i], f[i + 1], NP[NP_W, i], NP[NP_SIN, i],
-                                  NP[NP_DINC, i], NP[NP_DAZI, i])
+                                  NP[NP_DINC, i], NP[NP_DAZI, i], NP[NP_FHEL, i],
+                                  NP[NP_KHEL, i])
             fs[i, F_AX] = NP[NP_MUK, i] * N * g[i, 0]
             fs[i, F_TAN] = NP[NP_MUK, i] * N * g[i, 1]
     out = np.empty((N_OUT, 1))

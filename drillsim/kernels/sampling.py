@@ -14,6 +14,7 @@ from drillsim.kernels.enums import MOTOR_NONE, TD_PRESCRIBED
 from drillsim.kernels.jit import kernel
 from drillsim.kernels.wall_contact import (
     wall_friction_output,
+    wall_buckled_state,
     wall_normal_force,
     wall_parameters,
 )
@@ -27,6 +28,9 @@ from drillsim.layout import (
     A_WOB,
     NP_DAZI,
     NP_DINC,
+    NP_FSIN,
+    NP_KHEL,
+    NP_FHEL,
     NP_J,
     NP_KA,
     NP_KT,
@@ -50,6 +54,7 @@ from drillsim.layout import (
     O_TOB,
     O_WOB,
     ON_ANG_VEL,
+    ON_BUCKLING,
     ON_AXIAL_FORCE,
     ON_AXIAL_VEL,
     ON_FRICTION,
@@ -97,7 +102,7 @@ def record(y, fs, NP, SP, f, tau, aux, out, onode, s):
     wall = wall_parameters(SP)
     for i in range(n):
         N = wall_normal_force(wall, f[i], f[i + 1], NP[NP_W, i], NP[NP_SIN, i], NP[NP_DINC, i],
-                              NP[NP_DAZI, i])
+                              NP[NP_DAZI, i], NP[NP_FHEL, i], NP[NP_KHEL, i])
         onode[ON_AXIAL_FORCE, s, i] = 0.5 * (f[i] + f[i + 1])
         onode[ON_TORQUE, s, i] = 0.5 * (tau[i] + tau[i + 1])
         onode[ON_AXIAL_VEL, s, i] = y[n + i]
@@ -108,6 +113,8 @@ def record(y, fs, NP, SP, f, tau, aux, out, onode, s):
         onode[ON_FRICTION, s, i] = -fa
         onode[ON_FRICTION_TORQUE, s, i] = -ft * NP[NP_RC, i]
         onode[ON_STUCK, s, i] = 1.0 if stuck else 0.0
+        onode[ON_BUCKLING, s, i] = wall_buckled_state(wall, f[i], f[i + 1], NP[NP_FSIN, i],
+                                                      NP[NP_FHEL, i])
 
 
 @kernel

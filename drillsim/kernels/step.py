@@ -93,6 +93,8 @@ from drillsim.layout import (
     NP_CV,
     NP_DAZI,
     NP_DINC,
+    NP_KHEL,
+    NP_FHEL,
     NP_J,
     NP_LAW,
     NP_LAW_EXP,
@@ -267,7 +269,7 @@ def step(y, fs, NP, SP, E, t, h, f, tau, v_old, w_old, aux):
 
     # ---- nodes: forces, wall friction (local implicit), new velocities
     wall = wall_parameters(SP)
-    coupling, _nf_avg, v_b, delta0, zeta = wall
+    coupling, _nf_avg, v_b, delta0, zeta, _buckling = wall
     resultant = coupling == COUPLING_RESULTANT
     f_ag = agitator_force_at(t, SP)
     e_fric = 0.0
@@ -280,7 +282,7 @@ def step(y, fs, NP, SP, E, t, h, f, tau, v_old, w_old, aux):
         # N_i from the tension at the node (the one normal-force call, wall_contact)
         W = NP[NP_W, i]
         N = wall_normal_force(wall, f[i], f[i + 1], W, NP[NP_SIN, i], NP[NP_DINC, i],
-                              NP[NP_DAZI, i])
+                              NP[NP_DAZI, i], NP[NP_FHEL, i], NP[NP_KHEL, i])
         # m_i a_i = f_{i,i+1} - f_{i-1,i} + W_i cos(a_i) - c_h v_i + F_ag
         p_ax = axial_load(NP, f, i, vi, f_ag)
         # J_i dw_i/dt = tau_{i-1,i} - tau_{i,i+1} - c_v w_i

@@ -7,8 +7,10 @@ the node loop (where the integrators always read them). Per node:
   soft-string model with the tension chosen by SP_NF_AVG. The plan's `weight_only`
   model is this formula with the segments' curvature (NP_DINC, NP_DAZI) set to zero by
   the model builder, N = |W sin a|, so the kernels need no branch for it. The fixed
-  step, the smooth right-hand side and the outputs all call it: a new normal-force
-  model (a buckling contact force added to N) is added here once.
+  step, the smooth right-hand side and the outputs all call it; with
+  `simulation.buckling: helical_contact` (SP_BUCKLING) it adds Mitchell's helical
+  contact force (`kernels.buckling.helical_contact_force`, NP_FHEL, NP_KHEL).
+  `wall_buckled_state` gives the string/buckling code of the output.
 * the friction of the fixed step is called at one place in `step.step`: the element of
   `drillsim.kernels.friction` (`contact_2d` / `contact_independent` by SP_COUPLING) with
   the sliding coefficient of `law_friction` for a node whose law NP_LAW is not the
@@ -25,7 +27,8 @@ from __future__ import annotations
 
 import math
 
-from drillsim.kernels.enums import COUPLING_RESULTANT, NF_TENSION_ABOVE
+from drillsim.kernels.buckling import helical_contact_force
+from drillsim.kernels.enums import BUCKLING_NONE, COUPLING_RESULTANT, NF_TENSION_ABOVE
 from drillsim.kernels.friction import (
     STICK,
     contact_2d,
@@ -55,6 +58,7 @@ from drillsim.layout import (
     NP_MUS,
     Q_AX,
     Q_TAN,
+    SP_BUCKLING,
     SP_COUPLING,
     SP_DELTA0,
     SP_NF_AVG,
@@ -66,23 +70,44 @@ from drillsim.layout import (
 @kernel(inline=True)
 def wall_parameters(SP):
     """The plan's wall-contact choices, read once per step before the node loop:
-    (coupling, tension for N, v_b (m/s), delta0 (m), zeta_a) of SP_COUPLING, SP_NF_AVG,
-    SP_V_B, SP_DELTA0, SP_ZETA_A."""
-    return SP[SP_COUPLING], SP[SP_NF_AVG], SP[SP_V_B], SP[SP_DELTA0], SP[SP_ZETA_A]
+    (coupling, tension for N, v_b (m/s), delta0 (m), zeta_a, buckling) of SP_COUPLING,
+    SP_NF_AVG, SP_V_B, SP_DELTA0, SP_ZETA_A, SP_BUCKLING."""
+    return (SP[SP_COUPLING], SP[SP_NF_AVG], SP[SP_V_B], SP[SP_DELTA0], SP[SP_ZETA_A],
+            SP[SP_BUCKLING])
 
 
 @kernel(inline=True)
-def wall_normal_force(wall, f_above, f_below, W, sin_inc, dinc, dazi):
+def wall_normal_force(wall, f_above, f_below, W, sin_inc, dinc, dazi, F_h, k_h):
     """Wall normal force on a node (N) from the tensions of the springs above and below
     it (N, tension +), its buoyed weight W (N), the sine of its mean inclination and the
-    inclination and azimuth changes across it (rad)."""
+    inclination and azimuth changes across it (rad); with buckling helical_contact plus
+    Mitchell's contact force k_h T² where the compression reaches F_h (N; k_h 1/N)."""
     if wall[1] != NF_TENSION_ABOVE:
         # T_i = (f_{i-1,i} + f_{i,i+1}) / 2
         T = 0.5 * (f_above + f_below)
     else:
         # T_i = f_{i-1,i}, the spring above
         T = f_above
-    return soft_string_normal_force(T, W, sin_inc, dinc, dazi)
+    N = soft_string_normal_force(T, W, sin_inc, dinc, dazi)
+    if wall[5] != BUCKLING_NONE:
+        # N_i = N_soft + r L F² / (4 E I) in a helix (Mitchell 1986)
+        N += helical_contact_force(T, F_h, k_h)
+    return N
+
+
+@kernel(inline=True)
+def wall_buckled_state(wall, f_above, f_below, F_s, F_h):
+    """0 none, 1 sinusoidal, 2 helical for the tension of the normal force (N, as in
+    `wall_normal_force`) against the critical loads F_s, F_h (N, compression +)."""
+    if wall[1] != NF_TENSION_ABOVE:
+        T = 0.5 * (f_above + f_below)
+    else:
+        T = f_above
+    if -T >= F_h:
+        return 2.0
+    if -T >= F_s:
+        return 1.0
+    return 0.0
 
 
 @kernel(inline=True)

@@ -87,6 +87,10 @@ NODE_PARAMETERS = _table("Node parameters", "NP[row, i]", "N_NP", [
     ("NP_LAW_SPEED", "m/s", "the law's speed: stribeck_speed, or threshold_speed (0 for "
                             "the element)"),
     ("NP_LAW_EXP", "1", "stribeck: the exponent delta of the Stribeck curve"),
+    ("NP_FSIN", "N", "sinusoidal critical load (compression, +inf: cannot buckle)"),
+    ("NP_FHEL", "N", "helical critical load (compression, +inf: cannot buckle)"),
+    ("NP_KHEL", "1/N", ("Mitchell coefficient k_h = r L / (4 E I): helical contact force "
+                        "k_h T^2 (0 with simulation.buckling none)")),
 ])
 
 # SP[k]; a force table of m points follows the scalars: SP[N_SP : N_SP+m] times (s),
@@ -159,6 +163,8 @@ SCALARS = _table("Scalar parameters", "SP[k]", "N_SP", [
     ("SP_DT_MU", "1", "detournay: contact friction coefficient"),
     ("SP_DT_GAMMA", "1", "detournay: bit geometry factor"),
     ("SP_DT_OMEGA_S", "rad/s", "detournay: sign regularisation speed"),
+    ("SP_BUCKLING", "-", ("buckling contact force: BUCKLING_NONE, "
+                          "BUCKLING_HELICAL_CONTACT (Mitchell)")),
 ])
 
 # instantaneous values of the last step (fixed step) or evaluation (rhs)
@@ -246,6 +252,8 @@ NODE_OUTPUTS = _table("Along-string output channels", "ONODE[k, sample, i]", "N_
                           "positive"), "string/friction_force"),
     ("ON_FRICTION_TORQUE", "N m", "wall friction torque on the pipe", "string/friction_torque"),
     ("ON_STUCK", "1", "1 where the wall contact is sticking", "string/stuck"),
+    ("ON_BUCKLING", "-", ("buckled state from the axial force of the normal force: 0 none, "
+                          "1 sinusoidal, 2 helical"), "string/buckling"),
 ])
 
 # the datasets computed from the arrays above rather than copied from one of them

@@ -10,8 +10,9 @@ from __future__ import annotations
 import numpy as np
 
 from drillsim import layout as L
+from drillsim.buckling import buckling_limits
 from drillsim.config.schema import WellPlan
-from drillsim.kernels.enums import COUPLINGS, NF_TENSIONS
+from drillsim.kernels.enums import BUCKLINGS, COUPLINGS, NF_TENSIONS
 from drillsim.kernels.friction_laws import FRICTION_LAW_STRIBECK, FRICTION_LAW_THRESHOLD
 from drillsim.segments import SegmentBundle
 
@@ -20,7 +21,9 @@ def wall_contact_parameters(plan: WellPlan, bundle: SegmentBundle, NP: np.ndarra
                             SP: np.ndarray) -> None:
     """Contact radius, friction coefficients and friction law per node; stick band,
     asperity and coupling of the element; the normal-force model and its tension.
-    Runs after the string chain (`node_parameters`), whose curvature rows it may clear."""
+    Runs after the string chain (`node_parameters`), whose curvature rows it may clear.
+    The critical loads of every node are set whatever the buckling model (the output's
+    string/buckling code uses them); Mitchell's coefficient only with helical_contact."""
     sim = plan.simulation
     NP[L.NP_RC] = bundle.contact_radius
     NP[L.NP_MUS] = bundle.mu_static
@@ -42,3 +45,12 @@ def wall_contact_parameters(plan: WellPlan, bundle: SegmentBundle, NP: np.ndarra
         # formula without the segments' curvature, so no tension x curvature term
         NP[L.NP_DINC] = 0.0
         NP[L.NP_DAZI] = 0.0
+    # buckling (drillsim.buckling): critical loads and Mitchell's k_h = r L / (4 E I)
+    limits = buckling_limits(bundle)
+    NP[L.NP_FSIN] = limits.sinusoidal_critical_load
+    NP[L.NP_FHEL] = limits.helical_critical_load
+    SP[L.SP_BUCKLING] = BUCKLINGS[sim.buckling]
+    if sim.buckling == "helical_contact":
+        NP[L.NP_KHEL] = limits.helical_contact_coefficient
+    else:
+        NP[L.NP_KHEL] = 0.0
