@@ -399,7 +399,7 @@ class Simulation(Strict):
         "component W sin(a) alone, no tension x curvature term, the simplification of "
         "several published models, for side-by-side comparisons")
     buckling: Literal["none", "helical_contact"] = Field(
-        "none", description="none: soft-string normal force only; helical_contact: "
+        "helical_contact", description="none: soft-string normal force only; helical_contact: "
         "Mitchell's contact force r F^2 / (4 E I) added to the normal force where the "
         "compression F exceeds the helical critical load (docs/theory/buckling.md)")
 
