@@ -54,7 +54,172 @@ def run(name: str, workers: int | None) -> Path:
 
 
 # --------------------------------------------------------------------------- agitator
-def agitator_report(summary: Path) -> None:
+def static_slackoff_curve(buckling: str, points: int = 41) -> dict:
+    """Static sliding of the shipped horizontal well: WOB at the bit against the surface
+    WOB (the friction-free hanging hookload minus the sliding hookload, as the summary's
+    surface_wob), from 0 to the lock-up WOB, N. Keys: wob, surface_wob, lockup_wob,
+    lockup_surface_wob, helical_from (MD where the helix starts at lock-up, or nan)."""
+    import numpy as np
+
+    from drillsim import api
+
+    plan = ROOT / "configs" / "horizontal_well.yaml"
+    sets = [f"simulation.buckling={buckling}"]
+    base = api.torque_drag(plan, sets)
+    lockup = base["buckling"]["lockup_wob"]
+    hanging = base["rotating_hookload"]
+    wobs = np.linspace(0.0, lockup, points)
+    surface = [hanging - api.torque_drag(plan, sets, wob=float(w))["slack_off_hookload"]
+               for w in wobs]
+    at_lockup = api.torque_drag(plan, sets, wob=float(lockup))
+    return {"wob": wobs.tolist(), "surface_wob": surface, "lockup_wob": lockup,
+            "lockup_surface_wob": surface[-1],
+            "helix_at_lockup": at_lockup["buckling"]["helical_intervals"]}
+
+
+LATERAL_TOP = 1370.0  # m MD, the landing point of the shipped horizontal well
+
+
+def lateral_state(run_file: Path, start: float = 20.0) -> tuple[float, float]:
+    """(stuck fraction of the lateral's contacts, mean number of helical lateral nodes)
+    over the summary window (t >= start) of a run file."""
+    import h5py
+    import numpy as np
+
+    with h5py.File(run_file, "r") as f:
+        window = f["time"][...] >= start
+        lateral = f["string/md"][...] > LATERAL_TOP
+        stuck = f["string/stuck"][window][:, lateral]
+        helical = f["string/buckling"][window][:, lateral] == 2
+    return float(stuck.mean()), float(helical.sum(axis=1).mean())
+
+
+def slackoff_rows(summary: Path) -> dict:
+    """{(buckling, agitator amplitude N, surface WOB set point N): row} of the companion."""
+    table = {}
+    for r in read_rows(summary):
+        key = (r["simulation.buckling"], _num(r["string.agitator.force_amplitude"]),
+               _num(r["operation.wob_setpoint"]))
+        r["lateral_stuck"], r["lateral_helical"] = lateral_state(
+            summary.parent / f"{r['case']}.h5")
+        table[key] = r
+    return table
+
+
+def _where(intervals: list) -> str:
+    """'85-1100, 1398-1884' (m MD) or 'none'."""
+    return ", ".join(f"{top:.0f}-{bottom:.0f}" for top, bottom in intervals) or "none"
+
+
+def slackoff_section(summary: Path) -> list[str]:
+    """Figure and tables of bit WOB against surface WOB, buckling on and off; every
+    number in the text comes from the runs and the static model."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    table = slackoff_rows(summary)
+    static = {b: static_slackoff_curve(b) for b in ("helical_contact", "none")}
+    setpoints = sorted({k[2] for k in table})
+    amps = sorted({k[1] for k in table})
+    fig, ax = plt.subplots(figsize=(7.0, 4.6), constrained_layout=True)
+    styles = {"helical_contact": "-", "none": "--"}
+    for b, curve in static.items():
+        ax.plot([x / 1e3 for x in curve["surface_wob"]], [w / 1e3 for w in curve["wob"]],
+                styles[b], color="0.4", label=f"static, buckling {b}")
+        ax.plot(curve["lockup_surface_wob"] / 1e3, curve["lockup_wob"] / 1e3, "kx", ms=9)
+    for b in ("helical_contact", "none"):
+        for amp in amps:
+            xs = [value(table[(b, amp, s)], "surface_wob_mean") / 1e3 for s in setpoints]
+            ys = [value(table[(b, amp, s)], "wob_mean") / 1e3 for s in setpoints]
+            label = (f"dynamic, {'agitator 40 kN 5 Hz' if amp else 'no agitator'}, "
+                     f"buckling {b}")
+            ax.plot(xs, ys, "o" + styles[b], label=label, mfc="none" if b == "none" else None)
+    ax.set_xlabel("surface WOB: hanging hookload minus hookload (kN)")
+    ax.set_ylabel("WOB at the bit (kN)")
+    ax.set_title("Sliding the horizontal well: weight to the bit (x: static lock-up)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.savefig(DOCS / "agitator_sliding_slackoff.png", dpi=110)
+    plt.close(fig)
+
+    hel, plain = static["helical_contact"], static["none"]
+    lines = ["## Weight to the bit against surface slack-off, with buckling", "",
+             "Companion study `configs/studies/agitator_sliding_slackoff.yaml` (the "
+             "autodriller holding 40 to 200 kN of surface WOB, 40 s, means over the last "
+             "20 s; agitator 246 m behind the bit) and the static model "
+             "(`drillsim torque-drag --wob`, sliding on bottom), each with Mitchell's "
+             "helical contact force (`simulation.buckling: helical_contact`, the "
+             "default) and without it (`none`).", "",
+             "![bit WOB against surface WOB](agitator_sliding_slackoff.png)", "",
+             "### Static lock-up", "",
+             "| buckling | lock-up WOB at the bit (kN) | surface WOB at lock-up (kN) | "
+             "surface WOB at 0 kN on the bit (kN) | helical intervals at lock-up (m MD) |",
+             "|---|---|---|---|---|"]
+    for b, curve in static.items():
+        where = ", ".join(f"{top:.0f}-{bottom:.0f}" for top, bottom in
+                          curve["helix_at_lockup"]) or "none"
+        lines.append(f"| {b} | {curve['lockup_wob'] / 1e3:.1f} | "
+                     f"{curve['lockup_surface_wob'] / 1e3:.1f} | "
+                     f"{curve['surface_wob'][0] / 1e3:.1f} | {where} |")
+    lines += ["", "### Dynamic sliding", "",
+              "| surface WOB set point (kN) | buckling | agitator | surface WOB (kN) | "
+              "WOB at the bit (kN) | weight transfer ratio | ROP (m/h) | lateral stuck | "
+              "helical lateral nodes |",
+              "|---|---|---|---|---|---|---|---|---|"]
+    for s in setpoints:
+        for b in ("helical_contact", "none"):
+            for amp in amps:
+                r = table[(b, amp, s)]
+                lines.append(
+                    f"| {s / 1e3:.0f} | {b} | {'40 kN, 5 Hz' if amp else 'off'} | "
+                    f"{value(r, 'surface_wob_mean') / 1e3:.1f} | "
+                    f"{value(r, 'wob_mean') / 1e3:.1f} | "
+                    f"{value(r, 'weight_transfer_ratio'):.3f} | "
+                    f"{value(r, 'rop_mean') * 3600:.2f} | {r['lateral_stuck']:.2f} | "
+                    f"{r['lateral_helical']:.2f} |")
+    top = setpoints[-1]
+    no_ag = {b: value(table[(b, 0.0, top)], "wob_mean") for b in ("helical_contact", "none")}
+    ag = {b: value(table[(b, amps[-1], top)], "wob_mean") for b in ("helical_contact", "none")}
+    pairs = [(value(table[("helical_contact", a, s)], "wob_mean"),
+              value(table[("none", a, s)], "wob_mean")) for a in amps for s in setpoints]
+    largest = max(abs(x - y) for x, y in pairs)
+    stuck = [table[k]["lateral_stuck"] for k in table if k[1] == 0.0]
+    stuck_ag = [table[k]["lateral_stuck"] for k in table if k[1] != 0.0]
+    helical = max(table[k]["lateral_helical"] for k in table)
+    lines += ["", "### Reading", "",
+              f"- Static (the whole string sliding, kinetic friction everywhere): the "
+              f"helical contact force lowers the lock-up WOB from "
+              f"{plain['lockup_wob'] / 1e3:.1f} kN to {hel['lockup_wob'] / 1e3:.1f} kN "
+              f"({(1 - hel['lockup_wob'] / plain['lockup_wob']) * 100:.0f} % less). At "
+              f"lock-up the whole hookload is set down ({hel['lockup_surface_wob'] / 1e3:.0f}"
+              f" kN of surface WOB); the helical intervals then are "
+              f"{_where(hel['helix_at_lockup'])} m MD with the contact force and "
+              f"{_where(plain['helix_at_lockup'])} m MD without it (the vertical pipe "
+              f"above the kick-off at 1100 m has a small vertical limit). The soft string "
+              f"alone over-states the reach.",
+              f"- Dynamic: the autodriller runs start from the friction-free hanging "
+              f"equilibrium and the lateral's contacts stick "
+              f"{min(stuck) * 100:.0f}-{max(stuck) * 100:.0f} % of the window without the "
+              f"agitator ({min(stuck_ag) * 100:.0f}-{max(stuck_ag) * 100:.0f} % with it), so "
+              f"the friction they carry is below the sliding value and the points lie above "
+              f"the static curve; at {top / 1e3:.0f} kN the string barely moves (ROP "
+              f"{value(table[('helical_contact', 0.0, top)], 'rop_mean') * 3600:.2f} m/h) "
+              f"and the bit keeps most of the weight it started with. These "
+              f"are not lock-up results: the static curve is the sliding bound.",
+              f"- Buckling in the dynamic runs: the lateral's compression stays below its "
+              f"helical load (at most {helical:.2f} helical lateral nodes on average), so "
+              f"Mitchell's force changes the WOB at the bit by at most {largest / 1e3:.1f} kN "
+              f"between `helical_contact` and `none`; the agitator, not the contact force, "
+              f"sets the transfer here (at {top / 1e3:.0f} kN: "
+              f"{no_ag['helical_contact'] / 1e3:.1f} kN without it, "
+              f"{ag['helical_contact'] / 1e3:.1f} kN with it).",
+              ""]
+    return lines
+
+
+def agitator_report(summary: Path, slackoff_summary: Path | None = None) -> None:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -93,7 +258,9 @@ def agitator_report(summary: Path) -> None:
              "Produced by `python scripts/run_studies.py agitator_sliding` from "
              "`configs/studies/agitator_sliding.yaml`: the shipped horizontal well slide "
              "drilling (top drive locked, mud motor turning the bit) with the autodriller "
-             "holding 60 kN of surface WOB; means over the last 20 s of 40 s.", "",
+             "holding 60 kN of surface WOB; means over the last 20 s of 40 s, with "
+             "Mitchell's helical contact force on (`simulation.buckling: "
+             "helical_contact`, the default since issue 15).", "",
              "![weight transfer](agitator_sliding.png)", ""]
     for place in places:
         base = next(value(table[(place, 0.0, f)], "weight_transfer_ratio") for f in freqs)
@@ -122,6 +289,8 @@ def agitator_report(summary: Path) -> None:
             lines.append(f"| {place:.0f} m | {low:.3f} | {high:.3f} |")
         except KeyError:
             pass
+    if slackoff_summary is not None:
+        lines += [""] + slackoff_section(slackoff_summary)
     (DOCS / "agitator_sliding.md").write_text("\n".join(lines) + "\n")
 
 
@@ -397,7 +566,8 @@ def offbottom_reading(grid: dict, element: dict, rpms: list, ratios: list) -> li
 REPORTS = {"agitator_sliding": agitator_report, "stick_slip_map": stick_slip_report,
            "offbottom_stick_slip": offbottom_report}
 # studies run with a report's own study and handed to it after its summary
-COMPANIONS = {"offbottom_stick_slip": ("offbottom_stick_slip_element",)}
+COMPANIONS = {"offbottom_stick_slip": ("offbottom_stick_slip_element",),
+              "agitator_sliding": ("agitator_sliding_slackoff",)}
 
 
 def main() -> None:
