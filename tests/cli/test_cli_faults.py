@@ -30,7 +30,12 @@ DRILLSIM = Path(sys.executable).with_name("drillsim")
 if not DRILLSIM.exists():  # not run from the venv's python: the one on PATH
     DRILLSIM = Path(shutil.which("drillsim") or "drillsim")
 
-UNSTABLE = ["--set", "simulation.integrator.dt=0.01", "--set", "simulation.integrator.force=true"]
+# a dt far above the stable limit, forced: the state becomes non-finite within 2 s. With
+# the helical contact force (the default since issue 15) the growing compression also
+# raises the wall friction, which slows the divergence (non-finite at 3.3 s), so the
+# fault runs keep the soft-string normal force of the time these tests were written.
+UNSTABLE = ["--set", "simulation.integrator.dt=0.01", "--set", "simulation.integrator.force=true",
+            "--set", "simulation.buckling=none"]
 
 
 def invoke(*args, code: int):

@@ -228,7 +228,10 @@ def test_xarray_opens_an_incomplete_run(tmp_path):
     out = tmp_path / "blowup.h5"
     result = CliRunner().invoke(app, [
         "run", str(HORIZONTAL), "-o", str(out), "--duration", "2", "--quiet",
-        "--set", "simulation.integrator.dt=0.01", "--set", "simulation.integrator.force=true"])
+        "--set", "simulation.integrator.dt=0.01", "--set", "simulation.integrator.force=true",
+        # the soft-string normal force: with the helical contact force (the default
+        # since issue 15) the divergence is slower and not non-finite within 2 s
+        "--set", "simulation.buckling=none"])
     assert result.exit_code == 3, result.stderr
     with h5py.File(out, "r") as f:
         nt = f["time"].shape[0]
