@@ -405,6 +405,11 @@ class Simulation(Strict):
         "their own, so the step is set by segment_length; force points (agitator, "
         "stabilizer, mud motor, bit) keep their node (drillsim.lumping)")
 
+    buckling: Literal["none", "helical_contact"] = Field(
+        "helical_contact", description="none: soft-string normal force only; helical_contact: "
+        "Mitchell's contact force r F^2 / (4 E I) added to the normal force where the "
+        "compression F exceeds the helical critical load (docs/theory/buckling.md)")
+
 
 # --------------------------------------------------------------------------- string changes
 class StringChange(Strict):
