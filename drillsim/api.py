@@ -182,7 +182,8 @@ class RunReport:
 
 def run(plan: PlanLike, output: Path | str, overrides: Sequence[str] | None = None, *,
         duration: float | str | None = None, overwrite: bool = False,
-        progress: Callable[[float, float], None] | None = None) -> RunReport:
+        progress: Callable[[float, float], None] | None = None,
+        initial_state: Path | str | None = None) -> RunReport:
     """Simulate the plan and write its HDF5 time histories to `output` (PRODUCT.md
     `drillsim run`); return the result and the summary of the second half.
 
@@ -191,6 +192,11 @@ def run(plan: PlanLike, output: Path | str, overrides: Sequence[str] | None = No
     between output chunks. Raises SolverError (exit code 3) when the state becomes
     non-finite and SimulationInterrupted (130) on SIGINT/SIGTERM, the file kept readable
     and marked incomplete in both cases.
+
+    `initial_state`: a run file (finished or interrupted) of the same string and
+    discretisation; the run starts from its last sample and goes on for `duration` more
+    seconds, time continuing from there (drillsim.continuation). Raises
+    InitialStateError (exit code 2) for a file without a state or of another string.
     """
     from drillsim import simulation
 
@@ -198,7 +204,8 @@ def run(plan: PlanLike, output: Path | str, overrides: Sequence[str] | None = No
     if duration is not None:
         extra.append(f"simulation.duration={duration}")
     loaded = load(plan, extra)
-    result = simulation.run(loaded, Path(output), overwrite=overwrite, progress=progress)
+    result = simulation.run(loaded, Path(output), overwrite=overwrite, progress=progress,
+                            initial_state=initial_state)
     return RunReport(result, summary(result.path))
 
 

@@ -139,7 +139,11 @@ class RunWriter:
             ds.dims[1].attach_scale(f["string/md"])
 
     def append(self, time: np.ndarray, out: np.ndarray, onode: np.ndarray,
-               energy: np.ndarray, mech: np.ndarray, bit_depth: np.ndarray) -> None:
+               energy: np.ndarray, mech: np.ndarray, bit_depth: np.ndarray,
+               state: dict | None = None) -> None:
+        """Append m samples; `state` (drillsim.continuation.write_state's arguments:
+        carried, ident, references) rewrites the /state group with them, so the file can
+        be continued from its last sample."""
         m = len(time)
         if m == 0:
             return
@@ -163,6 +167,11 @@ class RunWriter:
                 put(name, onode[ch, :m, :])
             for name, ch, _, _ in ENERGY_CHANNELS:
                 put(name, mech[:m] if ch is None else energy[:m, ch])
+            if state is not None:
+                # the solver state at the last sample (drillsim.continuation)
+                from drillsim.continuation import write_state
+
+                write_state(f, **state)
         self.rows = end
 
     def _check_space(self, start: int, end: int) -> None:

@@ -27,6 +27,8 @@ from drillsim.errors import (
     SimulationInterrupted,
     SolverError,
 )
+from drillsim.continuation import check_match, fresh_references, read_state
+from drillsim.continuation import identity as state_identity
 from drillsim.model import Model, build_model
 from drillsim.output import RunWriter, check_writable
 from drillsim.params import build_bundle
@@ -153,12 +155,16 @@ def energy_audit(energy_row: np.ndarray, mech0: float) -> dict:
 
 def run(loaded, output: Path, overwrite: bool = False,
         progress: Callable[[float, float], None] | None = None,
-        duration: float | None = None, chunk_wall_target: float | None = None) -> RunResult:
+        duration: float | None = None, chunk_wall_target: float | None = None,
+        initial_state: Path | str | None = None) -> RunResult:
     """Simulate the loaded plan and stream the histories to `output` (HDF5).
 
     `chunk_wall_target`: s of wall time per output chunk (default CHUNK_WALL_TARGET);
     math.inf gives the longest chunks, for runs that report no progress. The results do
-    not depend on it (time comes from the global step count)."""
+    not depend on it (time comes from the global step count).
+    `initial_state`: a run file of the same string and discretisation to continue from
+    its last sample, for `duration` more seconds (drillsim.continuation); InitialStateError
+    (exit 2) when it cannot."""
     output = Path(output)
     try:
         check_writable(output, overwrite)
@@ -169,7 +175,7 @@ def run(loaded, output: Path, overwrite: bool = False,
     with _StopSignals() as stop:
         try:
             target = CHUNK_WALL_TARGET if chunk_wall_target is None else chunk_wall_target
-            return _run(loaded, output, progress, duration, stop, target)
+            return _run(loaded, output, progress, duration, stop, target, initial_state)
         except (KeyboardInterrupt, Exception) as exc:
             # a failure after a signal during the set-up (e.g. numba's compiler, whose
             # callback swallowed the KeyboardInterrupt of a second signal) is the interrupt
@@ -180,7 +186,9 @@ def run(loaded, output: Path, overwrite: bool = False,
 
 
 def _run(loaded, output: Path, progress, duration, stop: _StopSignals,
-         chunk_wall_target: float) -> RunResult:
+         chunk_wall_target: float, initial_state=None) -> RunResult:
+    # the state to continue from, read before the model is built: a bad file fails at once
+    saved = read_state(initial_state) if initial_state is not None else None
     try:
         model = prepare(loaded)
     except ValueError as exc:  # as drillsim.api: a plan the builders reject
@@ -190,6 +198,10 @@ def _run(loaded, output: Path, progress, duration, stop: _StopSignals,
         solver, limit = make_solver(model)
     except ConfigError as exc:
         raise loaded.annotate(exc) from None
+    identity = state_identity(model, solver)
+    if saved is not None:
+        check_match(saved, identity)
+        solver.restore(saved.carried)
     plan = model.plan
     duration = float(duration if duration is not None else plan.simulation.duration)
     interval = solver.sample_interval
@@ -220,6 +232,10 @@ def _run(loaded, output: Path, progress, duration, stop: _StopSignals,
 
     bit_md0 = model.bundle.bit_depth
     x_bit0 = model.y0[model.n - 1]
+    references = fresh_references(model, float(first.energy[0, -1]))
+    if saved is not None:  # bit depth and energy audit go on from the run continued
+        references = dict(saved.references)
+        bit_md0, x_bit0 = references["bit_md0"], references["x_bit0"]
 
     on_bottom = model.bit_model != "off_bottom"
     deepest = [-np.inf]  # largest penetration of the bit into the rock face, m
@@ -228,10 +244,13 @@ def _run(loaded, output: Path, progress, duration, stop: _StopSignals,
         if on_bottom and len(chunk.time):
             deepest[0] = max(deepest[0], float(np.max(chunk.out[L.O_PENETRATION])))
         bit_depth = bit_md0 + (chunk.out[L.O_BIT_POS] - x_bit0)
+        # the state of the last sample, for a continuation (none after a failed chunk)
+        state = (dict(carried=solver.carried_state(), ident=identity, references=references)
+                 if chunk.status == 0 else None)
         writer.append(chunk.time, chunk.out, chunk.onode, chunk.energy, chunk.energy[:, -1],
-                      bit_depth)
+                      bit_depth, state=state)
 
-    mech0 = float(first.energy[0, -1])
+    mech0 = float(first.energy[0, -1]) if saved is None else references["mech0"]
     wall0 = _time.perf_counter()
     done = 0
     # the first chunk is one sample, then sized from its wall time: a plan that needs an
@@ -294,6 +313,9 @@ def _run(loaded, output: Path, progress, duration, stop: _StopSignals,
         attrs["error"] = str(status_error)
     if interrupted:
         attrs["error"] = f"interrupted ({stop.name})"
+    if saved is not None:
+        attrs["initial_state"] = str(saved.path)
+        attrs["initial_time_s"] = saved.time
     try:
         writer.finish(complete, attrs)
     except OSError as exc:  # the folder vanished after the last chunk

@@ -53,7 +53,8 @@ def summarize(path: Path | str, start: float | None = None) -> dict:
         if t.size == 0:
             raise RunFileError(f"{path} holds no samples")
         t_end = float(t[-1])
-        t0 = 0.5 * t_end if start is None else float(start)
+        # the second half of the file's span (a continued run starts at its initial time)
+        t0 = (float(t[0]) + 0.5 * (t_end - float(t[0]))) if start is None else float(start)
         sel = t >= t0 - 1e-12
         if not sel.any():
             raise RunFileError(f"--from {t0} is after the end of the run ({t_end:.3f} s)")

@@ -32,10 +32,16 @@ def run(
     overwrite: bool = typer.Option(False, "--overwrite", help="Replace an existing output file."),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar, no summary."),
     as_json: bool = typer.Option(False, "--json", help="Print the summary as JSON on stdout."),
+    initial_state: Optional[Path] = typer.Option(
+        None, "--initial-state",
+        help="Continue from the last sample of this run file (same string and "
+             "discretisation); time goes on from there for the plan's duration."),
 ):
     """Simulate the well plan and write HDF5 time histories; print a short summary.
 
     Example: drillsim run configs/horizontal_well.yaml -o run.h5 --set operation.surface_rpm=80
+
+    Continue a run: drillsim run configs/horizontal_well.yaml -o more.h5 --initial-state run.h5
     """
     with sigterm_as_interrupt(), exit_codes():
         from drillsim import api
@@ -55,9 +61,10 @@ def run(
                           console=stderr_console()) as bar:
                 task = bar.add_task("run", total=loaded.plan.simulation.duration)
                 report = api.run(loaded, out, overwrite=overwrite,
-                                 progress=lambda t, T: bar.update(task, completed=t))
+                                 progress=lambda t, T: bar.update(task, completed=t),
+                                 initial_state=initial_state)
         else:
-            report = api.run(loaded, out, overwrite=overwrite)
+            report = api.run(loaded, out, overwrite=overwrite, initial_state=initial_state)
     result = report.result
     if as_json:
         print_json(report.as_dict())

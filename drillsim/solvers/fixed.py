@@ -31,7 +31,8 @@ class FixedStepSolver:
         self.fs = model.fs0.copy()
         self.E = np.zeros(L.N_E)
         self.aux = np.zeros(L.N_AUX)
-        self.samples_done = 0
+        self.samples_done = 0  # global sample count: time = samples_done * every * dt
+        self.restored = False
 
     @property
     def sample_interval(self) -> float:
@@ -51,9 +52,33 @@ class FixedStepSolver:
         time = ((np.arange(start, start + written) + 1) * self.every) * self.dt
         return Chunk(time, out[:, :written], onode[:, :written], energy[:written], status, node)
 
+    def carried_state(self) -> dict:
+        """Everything the steps carry from one sample to the next (copies): the state
+        vector, the friction states, the energy accumulators, the aux values (the ROP of
+        the last step advances the rock face in the next) and the global sample count.
+        `restore` with it continues the run exactly where it stands."""
+        return {"y": self.y.copy(), "friction": self.fs.copy(), "energy": self.E.copy(),
+                "aux": self.aux.copy(), "samples": self.samples_done,
+                "time": self.samples_done * self.every * self.dt}
+
+    def restore(self, state: dict) -> None:
+        """Continue from a `carried_state` of a run of the same model and step: the next
+        chunk starts at global step samples * every, so its steps fall where they fell
+        in the uninterrupted run."""
+        self.y[:] = state["y"]
+        self.fs[:] = state["friction"]
+        self.E[:] = state["energy"]
+        self.aux[:] = state["aux"]
+        self.samples_done = int(state["samples"])
+        self.restored = True
+
     def initial_sample(self) -> Chunk:
-        """The state at t = 0 as sample zero (no step taken)."""
+        """The state at t = 0 as sample zero (no step taken); after `restore`, the
+        restored sample recorded again, as `advance` recorded it."""
         from drillsim.kernels.sampling import mechanical_energy, record, sample_springs
+
+        if self.restored:
+            return self._restored_sample()
 
         n = self.model.n
         out = np.zeros((L.N_OUT, 1))
@@ -67,3 +92,27 @@ class FixedStepSolver:
         energy = np.zeros((1, L.N_E + 1))
         energy[0, -1] = mechanical_energy(self.y, self.model.NP, self.model.SP)
         return Chunk(np.zeros(1), out, onode, energy, 0, 0)
+
+    def _restored_sample(self) -> Chunk:
+        """Sample zero of a continued run: the last sample of the run it continues, made
+        as `advance` makes a sample (agitator force at the sample time, spring forces of
+        the state, the aux values of the last step), so it is that sample to the bit."""
+        from drillsim.kernels.boundaries import agitator_force_at
+        from drillsim.kernels.sampling import mechanical_energy, record, sample_springs
+
+        n = self.model.n
+        NP, SP = self.model.NP, self.model.SP
+        k = self.samples_done * self.every
+        out = np.zeros((L.N_OUT, 1))
+        onode = np.zeros((L.N_ONODE, 1, n))
+        f = np.zeros(n + 1)
+        tau = np.zeros(n + 1)
+        aux = self.aux.copy()
+        aux[L.A_AG] = agitator_force_at(k * self.dt, SP)
+        sample_springs(self.y, NP, SP, f, tau, aux)
+        record(self.y, self.fs, NP, SP, f, tau, aux, out, onode, 0)
+        energy = np.zeros((1, L.N_E + 1))
+        energy[0, :L.N_E] = self.E
+        energy[0, -1] = mechanical_energy(self.y, NP, SP)
+        time = np.array([k * self.dt])
+        return Chunk(time, out, onode, energy, 0, 0)

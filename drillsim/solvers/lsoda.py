@@ -229,10 +229,12 @@ class LsodaSolver:
         self.jac_fev = 0  # rhs evaluations inside the numba Jacobian (LSODA counts its own)
         self.max_step = max_step
         self._z0 = z0
+        self._t0 = 0.0
+        self._atol_z = atol_z
         self._stepper = self._make_stepper(z0, 0.0, atol_z)
         self._failed = False
         self.message = ""
-        self.samples_done = 0
+        self.samples_done = 0  # global sample count: time = samples_done * interval
 
     def _make_stepper(self, z0, t0, atol_z):
         """ODEPACK LSODA through `scipy.integrate.ode`: one call per output sample
@@ -283,12 +285,31 @@ class LsodaSolver:
         energy[s, L.N_E] = mechanical_energy(y, self.NP, self.SP)
 
     def initial_sample(self) -> Chunk:
-        """The state at t = 0 as sample zero."""
+        """The state at t = 0 (or at the restored time) as sample zero."""
         out = np.zeros((L.N_OUT, 1))
         onode = np.zeros((L.N_ONODE, 1, self.n))
         energy = np.zeros((1, L.N_E + 1))
-        self._sample(0.0, self.natural(self._z0), out, onode, energy, 0)
-        return Chunk(np.zeros(1), out, onode, energy, 0, 0)
+        self._sample(self._t0, self.natural(self._z0), out, onode, energy, 0)
+        return Chunk(np.full(1, self._t0), out, onode, energy, 0, 0)
+
+    def carried_state(self) -> dict:
+        """The state at the last sample (copies, natural layout): the mechanical state,
+        the energy accumulators and the global sample count. LSODA's own history (its
+        step size and order) is not carried: a restored run starts LSODA afresh there."""
+        y = self.natural(np.asarray(self._stepper.y, dtype=float))
+        return {"y": y[:self.n_mech].copy(), "energy": y[self.n_mech:].copy(),
+                "samples": self.samples_done, "time": self.samples_done * self.interval}
+
+    def restore(self, state: dict) -> None:
+        """Continue from a `carried_state`: LSODA restarts from that state and time."""
+        y = np.zeros(self.m)
+        y[:self.n_mech] = state["y"]
+        y[self.n_mech:] = state["energy"]
+        self.samples_done = int(state["samples"])
+        self._t0 = self.samples_done * self.interval
+        self._z0 = y[self.perm].copy()
+        self._stepper = self._make_stepper(self._z0, self._t0, self._atol_z)
+        self._failed = False
 
     def _fail_node(self, z: np.ndarray) -> int:
         bad = np.nonzero(~np.isfinite(z))[0]
