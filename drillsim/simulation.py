@@ -248,7 +248,7 @@ def _run(loaded, output: Path, progress, duration, stop: _StopSignals,
         state = (dict(carried=solver.carried_state(), ident=identity, references=references)
                  if chunk.status == 0 else None)
         writer.append(chunk.time, chunk.out, chunk.onode, chunk.energy, chunk.energy[:, -1],
-                      bit_depth, state=state)
+                      bit_depth, state)
 
     mech0 = float(first.energy[0, -1]) if saved is None else references["mech0"]
     wall0 = _time.perf_counter()

@@ -117,7 +117,9 @@ def run_case(spec: dict) -> dict:
         # 5000 at a time (an infinite wall-time target), the least Python work per
         # sample. Where the chunks end does not change the results (time comes from the
         # global step count), so a case gives the same numbers in any process.
-        simulation.run(loaded, out, overwrite=True, chunk_wall_target=math.inf)
+        # a study's common initial state, when it names one (drillsim.continuation)
+        simulation.run(loaded, out, overwrite=True, chunk_wall_target=math.inf,
+                       initial_state=spec.get("initial_state"))
         with h5py.File(out, "r+") as f:
             f.attrs[NAME_ATTR] = name
             f.attrs[OVERRIDES_ATTR] = json.dumps(spec["override_map"], ensure_ascii=False)

@@ -25,6 +25,8 @@ from drillsim.sweep.table import (
 
 Progress = Callable[[int, int, CaseRow], None]
 
+SPIN_UP_FILE = "_base_spin_up.h5"  # in the output folder: the base run of base_spin_up
+
 
 @dataclass
 class Job:
@@ -105,6 +107,68 @@ def _prepare_jobs(study: Study) -> list[Job]:
     return jobs
 
 
+def _start_from_state(study: Study, jobs: list[Job]) -> None:
+    """Point every case at the study's common initial state: `initial_state:`, or the
+    base plan run for `base_spin_up:` seconds (once; its file is reused while it is
+    complete and made from the same base). The state's hash joins each case's hash, so
+    case files made from another state are run again. InitialStateError (exit 2) for a
+    file without a usable state, before any case runs."""
+    if study.initial_state is None and study.spin_up is None:
+        return
+    import hashlib
+
+    from drillsim.continuation import read_state, state_digest
+
+    path = study.initial_state if study.spin_up is None else _spin_up(study)
+    read_state(path)
+    digest = state_digest(path)
+    for job in jobs:
+        job.spec["initial_state"] = str(path)
+        job.digest = hashlib.sha256(f"{job.digest}:{digest}".encode()).hexdigest()[:16]
+        job.spec["hash"] = job.digest
+
+
+def shared_overrides(study: Study) -> list[str]:
+    """The overrides every case gives with the same value (a one-value grid list, say
+    the output interval): part of the study's base, so of its spin-up too."""
+    if not study.cases:
+        return []
+    first = study.cases[0].overrides
+    keys = [k for k in first
+            if all(k in c.overrides and override_text(c.overrides[k]) == override_text(first[k])
+                   for c in study.cases)]
+    return [f"{k}={override_text(first[k])}" for k in keys]
+
+
+def _spin_up(study: Study) -> Path:
+    """Run the base plan, with the overrides every case shares, for study.spin_up seconds
+    into the output folder, unless a complete run of the same is there already."""
+    import h5py
+
+    from drillsim import simulation
+    from drillsim.config.loader import load_plan_text
+    from drillsim.sweep.case import HASH_ATTR
+
+    path = study.output / SPIN_UP_FILE
+    text = study.base.read_text(encoding="utf-8")
+    loaded = load_plan_text(text, study.base.parent, str(study.base),
+                            shared_overrides(study) + [f"simulation.duration={study.spin_up!r}"])
+    loaded.path = study.base
+    digest = config_hash(loaded)
+    try:
+        with h5py.File(path, "r") as f:
+            stored = f.attrs.get(HASH_ATTR)
+            if bool(f.attrs.get("complete", False)) and (
+                    stored.decode() if isinstance(stored, bytes) else stored) == digest:
+                return path
+    except OSError:  # none yet, or unreadable: run it
+        pass
+    simulation.run(loaded, path, overwrite=True, chunk_wall_target=math.inf)
+    with h5py.File(path, "r+") as f:
+        f.attrs[HASH_ATTR] = digest
+    return path
+
+
 def _check_output(folder: Path) -> None:
     """Create the output folder and prove that a file can be written there."""
     try:
@@ -162,6 +226,7 @@ def execute_study(study: Study, workers: int | None = None, scheduler: str | Non
 
     interrupted = False
     with Lock(study.output):
+        _start_from_state(study, jobs)
         todo = []
         for job in jobs:
             metrics = finished_metrics(job.path, job.digest)

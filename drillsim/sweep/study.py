@@ -17,7 +17,8 @@ from drillsim.errors import ConfigError, Problem
 from drillsim.paths import resolve_relative
 from drillsim.sweep.naming import canonical_json, case_names
 
-STUDY_KEYS = ("description", "base", "grid", "cases", "output")
+STUDY_KEYS = ("description", "base", "grid", "cases", "output", "initial_state",
+              "base_spin_up")
 
 
 @dataclass(frozen=True)
@@ -44,6 +45,10 @@ class Study:
     grid_keys: list[str] = field(default_factory=list)
     source: str = ""  # the study file as named (error messages)
     case_origins: list = field(default_factory=list, repr=False)  # index in cases: or None
+    # every case starts from the last sample of this run file (drillsim.continuation)
+    initial_state: Path | None = None
+    # s: run the base plan this long once, and start every case from its last sample
+    spin_up: float | None = None
 
 
 _FLOAT = re.compile(r"[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?")
@@ -120,6 +125,8 @@ def load_study(path: Path | str, output: Path | str | None = None) -> Study:
                                        f"expected a folder path, got {out!r}"))
     else:
         out_path = resolve_relative(out, folder).resolve()
+
+    initial_state, spin_up = _starting_state(data, folder, positions, problems)
 
     description = data.get("description") or ""
     if not isinstance(description, str):
@@ -212,4 +219,43 @@ def load_study(path: Path | str, output: Path | str | None = None) -> Study:
         path=path.resolve(), base=base_path, output=out_path, description=description,
         cases=[Case(name, m) for name, m in zip(names, maps)], columns=keys,
         positions=positions, case_origins=origins, grid_keys=grid_keys, source=source,
+        initial_state=initial_state, spin_up=spin_up,
     )
+
+
+def _starting_state(data: dict, folder: Path, positions,
+                    problems: list) -> tuple[Path | None, float | None]:
+    """`initial_state:` (a run file, relative to the study file) or `base_spin_up:` (a
+    duration): where the cases start instead of the static state; problems appended."""
+    from drillsim.units import UnitParseError, to_plan_unit
+
+    initial = data.get("initial_state")
+    spin = data.get("base_spin_up")
+    path = None
+    duration = None
+    if initial is not None and spin is not None:
+        problems.append(study_problem(positions, ("base_spin_up",), "give initial_state: (a "
+                                       "run file to start from) or base_spin_up: (a "
+                                       "duration to run the base for), not both"))
+        return None, None
+    if initial is not None:
+        if not isinstance(initial, str) or not initial.strip():
+            problems.append(study_problem(positions, ("initial_state",),
+                                           f"expected the path of a run file (HDF5), got "
+                                           f"{initial!r}"))
+        else:
+            path = resolve_relative(initial, folder).resolve()
+            if not path.is_file():
+                problems.append(study_problem(positions, ("initial_state",),
+                                               f"run file not found: {path}"))
+    if spin is not None:
+        try:
+            duration = to_plan_unit(spin, "time")
+        except (UnitParseError, ValueError) as exc:
+            problems.append(study_problem(positions, ("base_spin_up",), str(exc)))
+        else:
+            if not duration > 0:
+                problems.append(study_problem(positions, ("base_spin_up",),
+                                               f"must be positive, got {spin!r}"))
+                duration = None
+    return path, duration
