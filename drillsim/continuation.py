@@ -50,14 +50,14 @@ STATE_FORMAT = 1
 # (dataset, key of carried_state, units, description)
 STATE_DATASETS = (
     ("y", "y", "SI (per entry, drillsim.layout)",
-     "state vector at the last sample: x, v, theta, omega of every node, then the extra "
-     "states named in the attribute extra_states"),
+     ("state vector at the last sample: x, v, theta, omega of every node, then the extra "
+      "states named in the attribute extra_states")),
     ("friction", "friction", "SI (per column, drillsim.layout)",
      "friction-element states of every wall contact at the last sample (fixed step)"),
     ("energy", "energy", "J", "energy accumulators (cumulative work terms) at the last sample"),
     ("aux", "aux", "SI (per entry, drillsim.layout)",
-     "auxiliary values of the last step (fixed step; its ROP advances the rock face in the "
-     "next step)"),
+     ("auxiliary values of the last step (fixed step; its ROP advances the rock face in "
+      "the next step)")),
 )
 
 # identity entries: (key, what it is, in a message)
@@ -151,11 +151,11 @@ def differences(saved: dict, current: dict) -> list[str]:
         # per-node lists of different lengths say nothing more
         return [_describe("n_nodes", saved.get("n_nodes"), current.get("n_nodes"))
                 + " (another string or another segmentation)"]
-    for key in current:
+    for key, value in current.items():
         if key not in saved:
             found.append(f"{IDENTITY_LABELS.get(key, key)}: not recorded in the file")
-        elif saved[key] != current[key]:
-            found.append(_describe(key, saved[key], current[key]))
+        elif saved[key] != value:
+            found.append(_describe(key, saved[key], value))
     return found
 
 

@@ -166,6 +166,9 @@ def run(loaded, output: Path, overwrite: bool = False,
     its last sample, for `duration` more seconds (drillsim.continuation); InitialStateError
     (exit 2) when it cannot."""
     output = Path(output)
+    if initial_state is not None and Path(initial_state).resolve() == output.resolve():
+        raise OutputError(f"{output} is the initial state it would continue; write the "
+                          f"continuation to another file")
     try:
         check_writable(output, overwrite)
     except FileExistsError as exc:

@@ -69,6 +69,14 @@ def test_a_state_behind_the_last_sample_is_refused(rotating, tmp_path):
         read_state(failed)
 
 
+def test_the_output_may_not_be_the_initial_state(rotating):
+    from drillsim.errors import OutputError
+
+    with pytest.raises(OutputError, match="is the initial state"):
+        run_plan(HORIZONTAL, [], rotating["half"], 0.2, initial_state=rotating["half"])
+    assert read_state(rotating["half"]).time == TOTAL / 2  # untouched
+
+
 def test_not_a_run_file(tmp_path):
     text = tmp_path / "plan.h5"
     text.write_text("not hdf5")
