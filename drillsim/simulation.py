@@ -19,6 +19,8 @@ from typing import Callable, Self
 import numpy as np
 
 from drillsim import layout as L
+from drillsim.continuation import check_match, fresh_references, read_state
+from drillsim.continuation import identity as state_identity
 from drillsim.errors import (
     ConfigError,
     DrillsimError,
@@ -27,8 +29,6 @@ from drillsim.errors import (
     SimulationInterrupted,
     SolverError,
 )
-from drillsim.continuation import check_match, fresh_references, read_state
-from drillsim.continuation import identity as state_identity
 from drillsim.model import Model, build_model
 from drillsim.output import RunWriter, check_writable
 from drillsim.params import build_bundle

@@ -72,10 +72,14 @@ def check_readable(path: Path) -> int:
         nt = f["time"].shape[0]
         for name in names:
             data = f[name][...]  # every byte readable
-            if name != "string/md":
+            # /state holds the solver state of one sample (drillsim.continuation), not a
+            # time history
+            if name != "string/md" and not name.startswith("state/"):
                 assert data.shape[0] == nt, f"{name}: {data.shape[0]} samples, time has {nt}"
         t = f["time"][...]
         assert np.all(np.diff(t) > 0), "time is not increasing"
+        if "state" in f:  # the state of a sample the file holds
+            assert float(f["state"].attrs["time"]) in t
         return nt
 
 
