@@ -185,10 +185,11 @@ def write_state(f, carried: dict, ident: dict, references: dict) -> None:
         if key not in carried:
             continue
         values = np.asarray(carried[key], dtype="f8")
-        if name in group and group[name].shape == values.shape:
-            group[name][...] = values
+        ds = group.get(name)  # one lookup: this runs at every append
+        if ds is not None and ds.shape == values.shape:
+            ds[...] = values
         else:
-            if name in group:
+            if ds is not None:
                 del group[name]
             ds = group.create_dataset(name, data=values)
             ds.attrs["units"] = units
