@@ -120,7 +120,7 @@ def _start_from_state(study: Study, jobs: list[Job]) -> None:
     from drillsim.continuation import read_state, state_digest
 
     path = study.initial_state if study.spin_up is None else _spin_up(study)
-    read_state(path)
+    _check_cases_match(study, jobs, read_state(path))
     digest = state_digest(path)
     for job in jobs:
         job.spec["initial_state"] = str(path)
@@ -138,6 +138,47 @@ def shared_overrides(study: Study) -> list[str]:
             if all(k in c.overrides and override_text(c.overrides[k]) == override_text(first[k])
                    for c in study.cases)]
     return [f"{k}={override_text(first[k])}" for k in keys]
+
+
+@dataclass
+class _Discretisation:
+    """What `continuation.identity` reads of a solver, without building one (LSODA's
+    start-up probes the Jacobian pattern)."""
+
+    name: str
+    dt: float | None
+    sample_interval: float
+
+
+def _check_cases_match(study: Study, jobs: list[Job], saved) -> None:
+    """ConfigError (exit 2) before any case runs when a case does not fit the common
+    state (another string, segmentation, integrator or step, on/off bottom): each case
+    with what differs, at the study's initial_state / base_spin_up key."""
+    from drillsim import simulation
+    from drillsim.config.loader import load_plan_text
+    from drillsim.continuation import differences, identity
+
+    key = ("initial_state",) if study.spin_up is None else ("base_spin_up",)
+    problems = []
+    for job in jobs:
+        spec = job.spec
+        loaded = load_plan_text(spec["text"], spec["base_dir"], spec["source"],
+                                spec["overrides"])
+        try:
+            model = simulation.prepare(loaded)
+            if loaded.plan.simulation.integrator.method == "lsoda":
+                solver = _Discretisation("lsoda", None, loaded.plan.simulation.output.interval)
+            else:
+                solver, _ = simulation.make_solver(model)
+        except (ConfigError, ValueError):
+            continue  # the case fails in its row with the builders' message
+        found = differences(saved.identity, identity(model, solver))
+        if found:
+            problems.append(study_problem(
+                study.positions, key, f"case {job.case.name} does not fit the state of "
+                f"{saved.path}: " + "; ".join(found)))
+    if problems:
+        raise ConfigError(problems, study.source or str(study.path))
 
 
 def _spin_up(study: Study) -> Path:

@@ -9,7 +9,7 @@ import pytest
 
 from drillsim.continuation import InitialStateError
 from drillsim.errors import ConfigError
-from drillsim.sweep import STATUS_FAILED, STATUS_OK, load_study
+from drillsim.sweep import STATUS_OK, load_study
 from drillsim.sweep.runner import SPIN_UP_FILE, execute_study
 from tests.continuation.conftest import HORIZONTAL, TOTAL, histories
 
@@ -55,15 +55,17 @@ def test_cases_start_from_the_initial_state(rotating, tmp_path):
     assert len(third.reused) == 0 and len(third.ran) == 2
 
 
-def test_a_case_of_another_string_fails_with_the_reason(rotating, tmp_path):
+def test_a_case_that_does_not_fit_the_state_stops_the_study(rotating, tmp_path):
     (tmp_path / "s.h5").write_bytes(rotating["half"].read_bytes())
     path = study_file(tmp_path, "initial_state: s.h5\ngrid:\n" + SHARED
                       + "  operation.mode: [rotating_off_bottom, drilling]\n")
-    report = execute_study(load_study(path), workers=1)
-    status = {r.case.overrides["operation.mode"]: r for r in report.rows}
-    assert status["rotating_off_bottom"].status == STATUS_OK
-    assert status["drilling"].status == STATUS_FAILED
-    assert "off bottom" in status["drilling"].error
+    with pytest.raises(ConfigError) as caught:
+        execute_study(load_study(path), workers=1)
+    assert caught.value.exit_code == 2
+    (problem,) = caught.value.problems
+    assert problem.path == "initial_state" and problem.line == 3
+    assert "case mode=drilling" in problem.message and "off bottom" in problem.message
+    assert not list((tmp_path / "out").glob("*.h5"))  # nothing ran
 
 
 def test_base_spin_up_runs_once(tmp_path):
