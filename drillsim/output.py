@@ -1,16 +1,35 @@
 """HDF5 time histories, written in chunks while the run goes (PRODUCT.md "The output").
 
-Layout: /time is the time dimension scale, /string/md the node dimension scale; every
-dataset carries `units` and `description`. Root attributes: drillsim_version,
+Layout: /time holds the time of every sample; every group of time series (bit,
+surface, energy, and motor, agitator when present) holds its own copy, `<group>/time`,
+as the dimension scale its series are attached to, and /string holds the along-string
+histories at their own, coarser interval (simulation.output.string_interval) with
+their time in /string/time and the node depths in /string/md. Every dataset carries
+`units`, `description` and the CF `long_name`. Root attributes: drillsim_version,
 config_yaml (verbatim), resolved_parameters (JSON, SI), created, complete (set true
 last), integrator settings and the references of the sub-models.
 
-Crash safety: the file is open only while a chunk is appended (milliseconds every
-~0.25 s of wall time) and closed in between, so a process killed while it computes
-(SIGKILL, power loss) leaves a closed, consistent file holding every chunk written so
-far, with complete = false. The empty layout is written under a temporary name and
-renamed into place, so the file never exists half-made. Before each append the free
-space is checked: a full disk stops the run (OSError) with the file as the last append
+netCDF view (h5netcdf, xarray, ncdump): each group is a self-contained dataset whose
+`time` coordinate shadows the root dimension, so `open_dataset(group="bit")` and
+`open_datatree` select by seconds (and metres in /string) although /string is sampled
+less often. /time stays a dimension scale for h5py readers but is marked, in the
+netCDF-4 convention, as a dimension without a coordinate variable: a root coordinate
+`time` of the bit rate would not align with /string's time in a DataTree.
+
+Compact: time series are chunked and compressed (gzip with the shuffle filter, which
+every HDF5 reader has), every chunk written once, so the file holds no dead space.
+
+Crash safety: the file is open only while a block of samples is written and closed in
+between, so a process killed while it computes (SIGKILL, power loss) leaves a closed,
+consistent file holding every block written so far, with complete = false. Samples are
+written in whole blocks of `block` rows (about 1000 samples, one compressed HDF5 chunk
+of every dataset) and each chunk is written once: a compressed chunk rewritten in place
+would move, and a kill before the file's index is flushed would leave the index pointing
+at space already given to another chunk. A kill therefore loses at most the samples of
+the block in progress; every orderly end (complete, SIGINT/SIGTERM, a failure) writes
+them with the closing attributes. The empty layout is written under a temporary name and
+renamed into place, so the file never exists half-made. Before each write the free
+space is checked: a full disk stops the run (OSError) with the file as the last write
 left it. SIGINT/SIGTERM are handled by drillsim.simulation, which stops between chunks.
 """
 
@@ -20,7 +39,7 @@ import errno
 import json
 import os
 import shutil
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from datetime import datetime, timezone
 from pathlib import Path
 
@@ -41,6 +60,27 @@ ENERGY_CHANNELS = L.rows_of(L.tables.ENERGY) + [
     (_MECH.dataset, None, _MECH.unit, _MECH.description)]
 _DEPTH = L.tables.BIT_DEPTH
 
+# groups whose time series are at the full output rate, each with its `time` scale
+FULL_RATE_GROUPS = ("bit", "surface", "energy")
+# the netCDF-4 marker of a dimension scale that is not a coordinate variable
+NETCDF_DIMENSION_ONLY = "This is a netCDF dimension but not a netCDF variable."
+COMPRESSION = {"compression": "gzip", "compression_opts": 4, "shuffle": True}
+BLOCK_SAMPLES = 1024  # output samples per written block (and HDF5 chunk), about
+STRING_CHUNK_BYTES_MAX = 1 << 20  # raw bytes of an along-string chunk at most
+DEFAULT_STRING_INTERVAL = 0.1  # s, simulation.output.string_interval when unset
+PRECISIONS = {"float64": "f8", "float32": "f4"}
+# kept in float64 whatever the precision: the coordinates and the bit depth (MD in
+# float32 resolves only 0.2 mm at 3000 m, less than the advance of a sample)
+FLOAT64_ALWAYS = ("time", _DEPTH.dataset)
+
+
+def string_every(interval: float, string_interval: float | None) -> int:
+    """Output samples per along-string sample: string_interval / interval, a whole number
+    (the schema checks an explicit value); unset, the nearest multiple of `interval` to
+    DEFAULT_STRING_INTERVAL, at least 1."""
+    target = DEFAULT_STRING_INTERVAL if string_interval is None else string_interval
+    return max(1, int(round(target / interval)))
+
 
 def check_writable(path: Path, overwrite: bool) -> None:
     """Raise OSError/FileExistsError before the run if `path` cannot be written."""
@@ -55,41 +95,71 @@ def check_writable(path: Path, overwrite: bool) -> None:
     probe.unlink()
 
 
+def block_rows(every: int, n_nodes: int) -> tuple[int, int]:
+    """(output samples, along-string samples) per written block: about BLOCK_SAMPLES
+    output samples, a whole number of along-string samples, the along-string chunk at
+    most STRING_CHUNK_BYTES_MAX."""
+    along = max(1, round(BLOCK_SAMPLES / every))
+    along = max(1, min(along, STRING_CHUNK_BYTES_MAX // (4 * max(1, n_nodes))))
+    return every * along, along
+
+
 @dataclass
 class RunWriter:
-    """Appends chunks of samples to an HDF5 file, opening it only for each append."""
+    """Writes the samples of a run to an HDF5 file in whole blocks, opening it only for
+    each write; the samples of the block in progress wait in memory."""
 
     path: Path
     n_nodes: int
     motor: bool
     agitator: bool
-    rows: int = 0
-    chunk: int = 256  # rows per HDF5 chunk
+    rows: int = 0  # output samples appended
+    written: int = 0  # output samples in the file
+    every: int = 1  # output samples per along-string sample
+    precision: str = "float64"  # of the channels (PRECISIONS); time and depth stay float64
+    pending: dict = field(default_factory=dict)  # dataset -> arrays not yet written
 
-    # left free on the disk after every append, for the closing attributes (the error,
-    # the energy audit) and the metadata an append adds
+    # left free on the disk after every write, for the closing attributes (the error,
+    # the energy audit) and the metadata a write adds
     SPACE_RESERVE = 512 * 1024
 
     @classmethod
     def create(cls, path: Path, md_nodes: np.ndarray, config_yaml: str, resolved: dict,
-               settings: dict, motor: bool, agitator: bool, chunk: int = 256) -> "RunWriter":
+               settings: dict, motor: bool, agitator: bool, every: int = 1,
+               precision: str = "float64") -> "RunWriter":
         # the layout is written under a temporary name and renamed into place when it is
         # complete: a process killed meanwhile leaves no half-made file at `path`
         path = Path(path)
         part = path.with_name(f".{path.name}.{os.getpid()}.part")
+        writer = cls(part, len(md_nodes), motor, agitator, every=every, precision=precision)
         try:
-            writer = cls._create_layout(part, md_nodes, config_yaml, resolved, settings,
-                                        motor, agitator, chunk)
+            writer._create_layout(md_nodes, config_yaml, resolved, settings)
             os.replace(part, path)
         finally:
             part.unlink(missing_ok=True)
         writer.path = path
         return writer
 
-    @classmethod
-    def _create_layout(cls, path: Path, md_nodes, config_yaml, resolved, settings, motor,
-                       agitator, chunk) -> RunWriter:
-        f = h5py.File(path, "w")
+    @property
+    def block(self) -> int:
+        """Output samples per written block (the HDF5 chunk of a time series)."""
+        return block_rows(self.every, self.n_nodes)[0]
+
+    @property
+    def string_chunk(self) -> int:
+        """Along-string samples per block (the HDF5 chunk of an along-string history)."""
+        return block_rows(self.every, self.n_nodes)[1]
+
+    def _groups(self) -> tuple[str, ...]:
+        """The groups of full-rate time series."""
+        return FULL_RATE_GROUPS + (("motor",) if self.motor else ()) + (
+            ("agitator",) if self.agitator else ())
+
+    def _channel_dtype(self, name: str) -> str:
+        return "f8" if name in FLOAT64_ALWAYS else PRECISIONS[self.precision]
+
+    def _create_layout(self, md_nodes, config_yaml, resolved, settings) -> None:
+        f = h5py.File(self.path, "w")
         f.attrs["drillsim_version"] = __version__
         f.attrs["config_yaml"] = config_yaml
         f.attrs["resolved_parameters"] = json.dumps(resolved)
@@ -97,29 +167,48 @@ class RunWriter:
         f.attrs["complete"] = False
         f.attrs["integrator"] = json.dumps(settings)
         f.attrs["references"] = json.dumps(resolved.get("references", {}))
-        n = len(md_nodes)
-        time = f.create_dataset("time", shape=(0,), maxshape=(None,), dtype="f8",
-                                chunks=(chunk,))
-        time.attrs["units"] = "s"
-        time.attrs["description"] = "simulated time"
-        time.make_scale("time")
-        string = f.require_group("string")
-        md = string.create_dataset("md", data=np.asarray(md_nodes, dtype="f8"))
-        md.attrs["units"] = "m"
-        md.attrs["description"] = "measured depth of each node (bottom of its segment)"
+        f.attrs["Conventions"] = "CF-1.10"
+        chunk = self.block
+        # /time: the h5py readers' time axis; in netCDF terms a bare root dimension
+        time = self._create_time(f, "time", chunk, "simulated time of every sample")
+        time.make_scale(NETCDF_DIMENSION_ONLY)
+        for group in self._groups():
+            self._create_time(f, f"{group}/time", chunk,
+                              "simulated time of every sample").make_scale("time")
+        string_time = self._create_time(
+            f, "string/time", self.string_chunk,
+            "simulated time of the along-string samples (every "
+            f"{self.every} output sample{'s' if self.every > 1 else ''})")
+        string_time.make_scale("time")
+        md = f["string"].create_dataset("md", data=np.asarray(md_nodes, dtype="f8"))
+        self._describe(md, "m", "measured depth of each node (bottom of its segment)")
         md.make_scale("md")
-        writer = cls(Path(path), n, motor, agitator, chunk=chunk)
-        for name, _, units, desc in writer._scalar_channels() + ENERGY_CHANNELS:
-            writer._create(f, name, (0,), (None,), (chunk,), units, desc)
-        writer._create(f, _DEPTH.dataset, (0,), (None,), (chunk,), _DEPTH.unit,
-                       _DEPTH.description)
+        for name, _, units, desc in self._scalar_channels() + ENERGY_CHANNELS:
+            self._create(f, name, units, desc)
+        self._create(f, _DEPTH.dataset, _DEPTH.unit, _DEPTH.description)
+        n = self.n_nodes
         for name, _, units, desc in NODE_CHANNELS:
-            # along-string histories in float32 (7 digits): half the size, no compression
-            # cost in the run loop; the scalar channels stay float64
-            writer._create(f, name, (0, n), (None, n), (chunk, n), units, desc,
-                           dtype="i1" if name.endswith("stuck") else "f4")
+            # along-string histories in float32 (7 digits), whatever the precision
+            ds = f.create_dataset(name, shape=(0, n), maxshape=(None, n),
+                                  chunks=(self.string_chunk, n),
+                                  dtype="i1" if name.endswith("stuck") else "f4",
+                                  **COMPRESSION)
+            self._describe(ds, units, desc)
+            ds.dims[0].attach_scale(string_time)
+            ds.dims[1].attach_scale(md)
         f.close()
-        return writer
+
+    @staticmethod
+    def _describe(ds, units: str, description: str) -> None:
+        ds.attrs["units"] = units
+        ds.attrs["description"] = description
+        ds.attrs["long_name"] = description  # the CF name of the attribute
+
+    def _create_time(self, f, name: str, chunk: int, description: str):
+        ds = f.create_dataset(name, shape=(0,), maxshape=(None,), dtype="f8",
+                              chunks=(chunk,), **COMPRESSION)
+        self._describe(ds, "s", description)
+        return ds
 
     def _scalar_channels(self):
         channels = list(SCALAR_CHANNELS)
@@ -129,41 +218,64 @@ class RunWriter:
             channels += AGITATOR_CHANNELS
         return channels
 
-    @staticmethod
-    def _create(f, name, shape, maxshape, chunks, units, desc, dtype="f8"):
-        ds = f.create_dataset(name, shape=shape, maxshape=maxshape, chunks=chunks, dtype=dtype)
-        ds.attrs["units"] = units
-        ds.attrs["description"] = desc
-        ds.dims[0].attach_scale(f["time"])
-        if len(shape) == 2:
-            ds.dims[1].attach_scale(f["string/md"])
+    def _create(self, f, name, units, desc):
+        """A full-rate time series, attached to the `time` scale of its group."""
+        ds = f.create_dataset(name, shape=(0,), maxshape=(None,), chunks=(self.block,),
+                              dtype=self._channel_dtype(name), **COMPRESSION)
+        self._describe(ds, units, desc)
+        ds.dims[0].attach_scale(f[f"{name.split('/')[0]}/time"])
+
+    def string_rows(self, rows: int) -> int:
+        """Along-string samples among the first `rows` output samples: those whose index
+        is a multiple of `every` (the first sample, t = 0, is one)."""
+        return -(-rows // self.every)
 
     def append(self, time: np.ndarray, out: np.ndarray, onode: np.ndarray,
                energy: np.ndarray, mech: np.ndarray, bit_depth: np.ndarray) -> None:
+        """Take a chunk of samples; write every block it completes."""
         m = len(time)
         if m == 0:
             return
         start = self.rows
-        end = start + m
-        self._check_space(start, end)
+        values = {"time": time}
+        for group in self._groups():
+            values[f"{group}/time"] = time
+        for name, ch, _, _ in self._scalar_channels():
+            values[name] = out[ch, :m]
+        values[_DEPTH.dataset] = bit_depth[:m]
+        for name, ch, _, _ in ENERGY_CHANNELS:
+            values[name] = mech[:m] if ch is None else energy[:m, ch]
+        # the along-string samples of this chunk: global indices that are multiples of
+        # `every`, the first at local index (-start) mod every
+        along = slice((-start) % self.every, m, self.every)
+        values["string/time"] = time[along]
+        for name, ch, _, _ in NODE_CHANNELS:
+            values[name] = onode[ch, :m, :][along]
+        for name, value in values.items():
+            # a copy: the solver reuses its buffers for the next chunk
+            self.pending.setdefault(name, []).append(np.array(value))
+        self.rows = start + m
+        self._write((self.rows // self.block) * self.block)
+
+    def _write(self, upto: int) -> None:
+        """Write the pending samples up to output sample `upto` (a block boundary, or the
+        end of the run) and keep the rest in memory."""
+        start = self.written
+        if upto <= start:
+            return
+        self._check_space(start, upto)
+        s_start, s_end = self.string_rows(start), self.string_rows(upto)
 
         # "r+": a file deleted during the run is an error, not silently created anew
         with h5py.File(self.path, "r+") as f:
-
-            def put(name, values):
+            for name, parts in self.pending.items():
+                values = np.concatenate(parts) if len(parts) > 1 else parts[0]
+                first, last = (s_start, s_end) if name.startswith("string/") else (start, upto)
                 ds = f[name]
-                ds.resize(end, axis=0)
-                ds[start:end] = values
-
-            put("time", time)
-            for name, ch, _, _ in self._scalar_channels():
-                put(name, out[ch, :m])
-            put(_DEPTH.dataset, bit_depth[:m])
-            for name, ch, _, _ in NODE_CHANNELS:
-                put(name, onode[ch, :m, :])
-            for name, ch, _, _ in ENERGY_CHANNELS:
-                put(name, mech[:m] if ch is None else energy[:m, ch])
-        self.rows = end
+                ds.resize(last, axis=0)
+                ds[first:last] = values[:last - first]
+                self.pending[name] = [values[last - first:]]
+        self.written = upto
 
     def _check_space(self, start: int, end: int) -> None:
         """Raise OSError(ENOSPC) before an append that would not fit on the disk: HDF5
@@ -177,22 +289,29 @@ class RunWriter:
         if not self.path.is_file():
             raise FileNotFoundError(errno.ENOENT, "the output file was deleted during the run",
                                     str(self.path))
-        chunk = self.chunk
-        new_chunks = -(-end // chunk) - (-(-start // chunk))  # ceil(end/c) - ceil(start/c)
-        if new_chunks <= 0:
-            return
-        n_scalar = len(self._scalar_channels()) + len(ENERGY_CHANNELS) + 2  # + time, depth
-        row_bytes = 8 * n_scalar + self.n_nodes * sum(
+        # bounded by the raw bytes of the samples (compressed, they take less)
+        scalar_bytes = 8 * (len(self._scalar_channels()) + len(ENERGY_CHANNELS) + 2
+                            + len(self._groups()))  # + time, depth and the group times
+        string_row = 8 + self.n_nodes * sum(
             1 if name.endswith("stuck") else 4 for name, *_ in NODE_CHANNELS)
-        need = new_chunks * chunk * row_bytes + self.SPACE_RESERVE
+        string_new = self.string_rows(end) - self.string_rows(start)
+        need = (end - start) * scalar_bytes + string_new * string_row + self.SPACE_RESERVE
         free = shutil.disk_usage(folder).free
         if free < need:
             raise OSError(errno.ENOSPC,
                           f"No space left on device: {free / 1e6:.2f} MB free in {folder}, "
-                          f"the next {new_chunks * chunk} samples need {need / 1e6:.2f} MB",
+                          f"the next {end - start} samples need {need / 1e6:.2f} MB",
                           str(self.path))
 
     def finish(self, complete: bool, attrs: dict) -> None:
+        """Write the samples still in memory, then the closing attributes. When the disk
+        cannot take those samples the attributes are written all the same: the file ends
+        at the last whole block."""
+        try:
+            self._write(self.rows)
+        except OSError as exc:
+            if exc.errno != errno.ENOSPC:
+                raise
         with h5py.File(self.path, "r+") as f:
             for key, value in attrs.items():
                 f.attrs[key] = value if not isinstance(value, (dict, list)) else json.dumps(value)

@@ -35,6 +35,8 @@ def plot_run(path: Path | str, output: Path | str) -> Path:
         md = f["string/md"][:]
         axial = f["string/axial_force"][-1, :] * 1e-3
         torque = f["string/torque"][-1, :] * 1e-3
+        # the along-string histories have their own time (older files: /time)
+        t_string = float((f["string/time"] if "string/time" in f else f["time"])[-1])
         name = path.stem
         complete = bool(f.attrs.get("complete", False))
         data = [(f[s][:] * k, label) for s, k, label in series]
@@ -51,12 +53,12 @@ def plot_run(path: Path | str, output: Path | str) -> Path:
     ax.plot(md, axial, lw=1.0)
     ax.axhline(0.0, color="k", lw=0.5)
     ax.set_xlabel("measured depth (m)")
-    ax.set_ylabel(f"axial force at t = {t[-1]:.2f} s (kN)")
+    ax.set_ylabel(f"axial force at t = {t_string:.2f} s (kN)")
     ax.grid(alpha=0.3)
     ax = fig.add_subplot(grid[3, 1])
     ax.plot(md, torque, lw=1.0, color="C1")
     ax.set_xlabel("measured depth (m)")
-    ax.set_ylabel(f"torque at t = {t[-1]:.2f} s (kN m)")
+    ax.set_ylabel(f"torque at t = {t_string:.2f} s (kN m)")
     ax.grid(alpha=0.3)
     fig.suptitle(f"{name}" + ("" if complete else "  (incomplete run)"))
     output = Path(output)

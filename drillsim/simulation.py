@@ -29,6 +29,7 @@ from drillsim.errors import (
 )
 from drillsim.model import Model, build_model
 from drillsim.output import RunWriter, check_writable
+from drillsim.output import string_every as output_string_every
 from drillsim.params import build_bundle
 from drillsim.solvers.fixed import Chunk, FixedStepSolver
 from drillsim.stability import choose_step, model_step_limit
@@ -203,8 +204,13 @@ def _run(loaded, output: Path, progress, duration, stop: _StopSignals,
         "atol": plan.simulation.integrator.atol if solver.name == "lsoda" else None,
         "friction_coupling": plan.simulation.friction_coupling,
     }
+    # the along-string histories every `string_every` samples (output.string_every)
+    string_every = output_string_every(interval, plan.simulation.output.string_interval)
+    settings["string_output_interval"] = string_every * interval
+    settings["precision"] = plan.simulation.output.precision
     resolved = model.resolved_parameters()
     resolved["integrator"] = settings
+    resolved["static_torque_drag"] = static_torque_drag(model)
     # the first calls compile the kernels (seconds, more on a cold cache): done before the
     # output file exists, so that a signal meanwhile ends the run without leaving a file
     stop.check()
@@ -214,7 +220,9 @@ def _run(loaded, output: Path, progress, duration, stop: _StopSignals,
     stop.armed = True  # from here on: stop between chunks, the file kept, incomplete
     try:
         writer = RunWriter.create(output, model.bundle.md_node, loaded.text, resolved, settings,
-                                  motor=model.motor, agitator=model.agitator_node >= 0)
+                                  motor=model.motor, agitator=model.agitator_node >= 0,
+                                  every=string_every,
+                                  precision=plan.simulation.output.precision)
     except OSError as exc:
         raise OutputError(f"cannot create {output}: {exc}") from None
 
@@ -305,6 +313,25 @@ def _run(loaded, output: Path, progress, duration, stop: _StopSignals,
                                     f"{output} kept with complete = false")
     return RunResult(output, complete, done * interval, wall, getattr(solver, "dt", 0.0),
                      model.n, audit)
+
+
+def static_torque_drag(model: Model) -> dict | None:
+    """The static soft-string hookloads and off-bottom torque of the run's string at its
+    starting bit depth (drillsim.torque_drag, kinetic friction, no WOB): the reference a
+    trip or off-bottom summary compares the run with. None on bottom (the static model
+    would need the WOB) or when it cannot be computed."""
+    if model.mode in ("drilling", "sliding"):
+        return None
+    from drillsim.params import normal_force_bundle
+    from drillsim.torque_drag import torque_drag
+
+    try:
+        r = torque_drag(normal_force_bundle(model.plan, model.bundle),
+                        block_weight=model.plan.rig.block_weight)
+    except (ValueError, ArithmeticError):
+        return None
+    return {"pick_up_hookload": r.pick_up_hookload, "slack_off_hookload": r.slack_off_hookload,
+            "rotating_hookload": r.rotating_hookload, "off_bottom_torque": r.off_bottom_torque}
 
 
 ENERGY_TOLERANCE = 0.005  # relative residual of the energy audit (MODEL.md V14)

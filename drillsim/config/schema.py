@@ -7,6 +7,7 @@ converted here, once. `drillsim.params` turns a validated plan into the SI bundl
 
 from __future__ import annotations
 
+import math
 from typing import Annotated, Literal, Union
 
 from pydantic import (
@@ -377,6 +378,33 @@ class Integrator(Strict):
 
 class Output(Strict):
     interval: PositiveTime = 0.01
+    string_interval: PositiveTime | None = Field(
+        None, description="s between the samples of the along-string histories (/string); "
+        "a whole multiple of interval; default 0.1 s (the nearest multiple of interval, "
+        "and interval itself when that is coarser)")
+    precision: Literal["float64", "float32"] = Field(
+        "float64", description="storage of the bit, surface, motor, agitator and energy "
+        "channels; float32 halves them (7 digits). Time and bit depth stay float64, the "
+        "along-string histories are float32 either way")
+
+    @field_validator("string_interval")
+    @classmethod
+    def _whole_multiple_of_interval(cls, value: float | None,
+                                    info: ValidationInfo) -> float | None:
+        """Never finer than `interval`, and a whole number of output samples."""
+        interval = info.data.get("interval")
+        if value is None or interval is None:  # unset, or interval itself is invalid
+            return value
+        ratio = value / interval
+        if ratio < 1.0 - 1e-9:
+            raise ValueError(f"{value:g} s is finer than simulation.output.interval "
+                             f"({interval:g} s); it must be at least that")
+        if abs(ratio - round(ratio)) > 1e-6 * ratio:
+            below, above = math.floor(ratio) * interval, math.ceil(ratio) * interval
+            raise ValueError(f"{value:g} s is not a whole multiple of "
+                             f"simulation.output.interval ({interval:g} s); use e.g. "
+                             f"{below:g} or {above:g} s")
+        return value
 
 
 class Simulation(Strict):

@@ -71,8 +71,13 @@ def assert_incomplete_but_readable(path: Path, min_samples: int = 1) -> int:
         # every time history was cut at the same sample
         for name in ("bit/weight_on_bit", "surface/hookload", "bit/depth"):
             assert f[name].shape == (nt,), name
+        # the along-string histories, every `every` samples, were cut with them
+        every = round(json.loads(f.attrs["integrator"])["string_output_interval"]
+                      / json.loads(f.attrs["integrator"])["output_interval"])
+        n_string = f["string/time"].shape[0]
+        assert n_string == (nt - 1) // every + 1
         for name in ("string/axial_force", "string/stuck"):
-            assert f[name].shape[0] == nt, name
+            assert f[name].shape[0] == n_string, name
         assert "error" in f.attrs
     return nt
 

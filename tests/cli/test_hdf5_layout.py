@@ -1,7 +1,9 @@
 """The output file (PRODUCT.md "The output (HDF5)"): every dataset of the table with its
 shape, `units` and `description`; the root attributes; dimension scales; xarray
 (engine h5netcdf) opens the groups; the run is written in chunks at
-`simulation.output.interval`, and the samples in memory do not grow with the duration."""
+`simulation.output.interval` (the along-string histories at
+`simulation.output.string_interval`), and the samples in memory do not grow with the
+duration."""
 
 from __future__ import annotations
 
@@ -23,6 +25,7 @@ CONFIGS = ROOT / "configs"
 HORIZONTAL = CONFIGS / "horizontal_well.yaml"
 DURATION = 1.0
 INTERVAL = 0.01  # the default simulation.output.interval
+STRING_INTERVAL = 0.1  # the default simulation.output.string_interval
 
 # PRODUCT.md table: name -> (units, 1 for (nt,), 2 for (nt, nn))
 TIME_SERIES = {
@@ -74,6 +77,7 @@ def any_run(request) -> Path:
 # --------------------------------------------------------------------------- datasets
 def test_every_dataset_of_the_table(any_run):
     nt = round(DURATION / INTERVAL) + 1  # with the initial sample at t = 0
+    nt_string = round(DURATION / STRING_INTERVAL) + 1  # the along-string samples
     with h5py.File(any_run, "r") as f:
         assert f["time"].shape == (nt,)
         assert f["time"].attrs["units"] == "s"
@@ -86,9 +90,11 @@ def test_every_dataset_of_the_table(any_run):
             assert name in f, f"missing {name}"
             assert f[name].shape == (nt,), name
             assert f[name].attrs["units"] == units, name
+        assert f["string/time"].shape == (nt_string,)
+        assert f["string/time"].attrs["units"] == "s"
         for name, units in ALONG_STRING.items():
             assert name in f, f"missing {name}"
-            assert f[name].shape == (nt, nn), name
+            assert f[name].shape == (nt_string, nn), name
             assert f[name].attrs["units"] == units, name
 
 
@@ -159,16 +165,21 @@ def test_config_yaml_is_the_file_verbatim_with_overrides(tmp_path):
 
 # --------------------------------------------------------------------------- dimension scales
 def test_dimension_scales(horizontal):
+    """Each group's series are attached to the `time` scale of their group (a copy of
+    /time, /string/time at the along-string interval), the along-string histories to
+    /string/md as well."""
     with h5py.File(horizontal, "r") as f:
         time, md = f["time"], f["string/md"]
         assert h5py.h5ds.is_scale(time.id)
         assert h5py.h5ds.is_scale(md.id)
         for name in TIME_SERIES:
             scales = list(f[name].dims[0].values())
-            assert [s.name for s in scales] == ["/time"], name
+            group = name.split("/")[0]
+            assert [s.name for s in scales] == [f"/{group}/time"], name
+            np.testing.assert_array_equal(scales[0][()], time[()])
         for name in ALONG_STRING:
             ds = f[name]
-            assert [s.name for s in ds.dims[0].values()] == ["/time"], name
+            assert [s.name for s in ds.dims[0].values()] == ["/string/time"], name
             assert [s.name for s in ds.dims[1].values()] == ["/string/md"], name
 
 
@@ -176,6 +187,7 @@ def test_dimension_scales(horizontal):
 def test_xarray_opens_the_groups(horizontal):
     with h5py.File(horizontal, "r") as f:
         t = f["time"][:]
+        t_string = f["string/time"][:]
         md = f["string/md"][:]
         wob = f["bit/weight_on_bit"][:]
         axial = f["string/axial_force"][:]
@@ -196,7 +208,8 @@ def test_xarray_opens_the_groups(horizontal):
         assert surface["torque"].attrs["units"] == "N m"
 
     with xr.open_dataset(horizontal, engine="h5netcdf", group="string") as string:
-        assert string.sizes["md"] == nn and string.sizes["time"] == nt
+        assert string.sizes["md"] == nn and string.sizes["time"] == len(t_string)
+        np.testing.assert_allclose(string["time"].values, t_string)  # time is a coordinate
         np.testing.assert_allclose(string["md"].values, md)  # md is a coordinate
         assert "md" in string.coords
         for name in ("axial_force", "torque", "axial_velocity", "angular_velocity",
@@ -204,22 +217,26 @@ def test_xarray_opens_the_groups(horizontal):
             assert string[name].dims == ("time", "md"), name
         np.testing.assert_array_equal(string["axial_force"].values, axial)
 
-    with xr.open_dataset(horizontal, engine="h5netcdf") as root:
-        np.testing.assert_allclose(root["time"].values, t)  # time is a coordinate
+    # time is a coordinate of every group (the root holds none: see drillsim.output)
+    for group in ("bit", "surface", "motor", "agitator", "energy"):
+        with xr.open_dataset(horizontal, engine="h5netcdf", group=group) as ds:
+            assert "time" in ds.coords, group
+            np.testing.assert_allclose(ds["time"].values, t)
 
 
 def test_xarray_datatree_labels_the_groups_with_time(horizontal):
-    """In netCDF terms /time is a dimension of the root group shared by the groups;
-    a DataTree hands the coordinate down to each of them."""
+    """Each group carries its own `time` coordinate (/string at its own interval), so a
+    DataTree opens with every group labelled in seconds."""
     with h5py.File(horizontal, "r") as f:
         t = f["time"][:]
+        t_string = f["string/time"][:]
     tree = xr.open_datatree(horizontal, engine="h5netcdf")
     try:
         bit = tree["bit"].to_dataset()
         np.testing.assert_allclose(bit["time"].values, t)
         string = tree["string"].to_dataset()
         assert string["axial_force"].dims == ("time", "md")
-        np.testing.assert_allclose(string["time"].values, t)
+        np.testing.assert_allclose(string["time"].values, t_string)
     finally:
         tree.close()
 
@@ -231,7 +248,7 @@ def test_xarray_opens_an_incomplete_run(tmp_path):
         "--set", "simulation.integrator.dt=0.01", "--set", "simulation.integrator.force=true"])
     assert result.exit_code == 3, result.stderr
     with h5py.File(out, "r") as f:
-        nt = f["time"].shape[0]
+        nt = f["string/time"].shape[0]
         assert bool(f.attrs["complete"]) is False
     with xr.open_dataset(out, engine="h5netcdf", group="string") as string:
         assert string.sizes["time"] == nt
@@ -248,7 +265,9 @@ def test_sample_count_at_the_output_interval(tmp_path, interval):
         t = f["time"][:]
         assert len(t) == n_expected
         np.testing.assert_allclose(t, np.arange(n_expected) * interval, rtol=0, atol=1e-9)
-        assert f["string/axial_force"].shape[0] == n_expected
+        every = round(STRING_INTERVAL / interval)  # the along-string samples
+        assert f["string/axial_force"].shape[0] == (n_expected - 1) // every + 1
+        np.testing.assert_array_equal(f["string/time"][:], t[::every])
         assert f["string/axial_force"].chunks is not None  # extendible, chunked datasets
         assert f["string/axial_force"].maxshape[0] is None
         integrator = json.loads(f.attrs["integrator"])

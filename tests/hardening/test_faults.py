@@ -13,6 +13,7 @@ after it, so what the test asserts never depends on the machine's speed.
 
 from __future__ import annotations
 
+import json
 import random
 import shutil
 import signal
@@ -70,12 +71,22 @@ def check_readable(path: Path) -> int:
                      if isinstance(obj, h5py.Dataset) else None)
         assert "time" in names and "string/md" in names and len(names) > 20, names
         nt = f["time"].shape[0]
+        # the along-string histories have their own, coarser time (string/time)
+        n_string = f["string/time"].shape[0]
         for name in names:
             data = f[name][...]  # every byte readable
-            if name != "string/md":
+            if name.startswith("string/") and name != "string/md":
+                assert data.shape[0] == n_string, (
+                    f"{name}: {data.shape[0]} samples, string/time has {n_string}")
+            elif name != "string/md":
                 assert data.shape[0] == nt, f"{name}: {data.shape[0]} samples, time has {nt}"
         t = f["time"][...]
         assert np.all(np.diff(t) > 0), "time is not increasing"
+        # cut at the same sample: every `every`-th sample has its along-string sample
+        settings = json.loads(f.attrs["integrator"])
+        every = round(settings["string_output_interval"] / settings["output_interval"])
+        assert n_string == (nt - 1) // every + 1, (n_string, nt, every)
+        np.testing.assert_array_equal(f["string/time"][...], t[::every])
         return nt
 
 

@@ -429,7 +429,8 @@ def test_friction_dissipation_is_mu_k_n_v(tmp_path):
     sum mu_k N |v| over the samples. Measured agreement 0.02 %; 2 % allows for sampling
     and the few contacts near the stick band. mu_s in slip would be 20 % high."""
     loaded = dh.load(dh.HORIZONTAL_WELL, "operation.mode=pick_up", "operation.surface_rpm=0",
-                     "simulation.duration=20")
+                     "simulation.duration=20",
+                     "simulation.output.string_interval=0.01")  # N, v at every sample
     path = tmp_path / "pick_up.h5"
     result = run(loaded, path, overwrite=True)
     assert result.complete

@@ -90,8 +90,11 @@ def test_stribeck_wall_torque_follows_the_curve_at_each_contacts_speed(tmp_path)
     from drillsim.simulation import prepare
 
     high = [f"{OPEN}={{static: 0.30, kinetic: 0.25, law: stribeck, stribeck_speed: 0.3}}"]
+    # sample by sample: the along-string histories at the full output rate
+    every_sample = "simulation.output.string_interval=0.01"
     _, element = _run(tmp_path, "simulation.duration=20", name="element")
-    _, stribeck = _run(tmp_path, *high, "simulation.duration=20", name="stribeck")
+    _, stribeck = _run(tmp_path, *high, "simulation.duration=20", every_sample,
+                       name="stribeck")
     r_c = prepare(dh.load(dh.HORIZONTAL_WELL, *high)).NP[L.NP_RC]
     with h5py.File(stribeck, "r") as f:
         keep = f["time"][()] >= 15.0

@@ -361,7 +361,9 @@ def test_run_with_lsoda_writes_a_complete_hdf5(tmp_path):
                      "energy/mechanical_energy", "energy/friction_dissipation"):
             assert f[name].shape == (51,)
             assert np.all(np.isfinite(f[name][:]))
-        assert f["string/axial_force"].shape == (51, result.n_nodes)
+        # the along-string histories every 0.1 s (simulation.output.string_interval)
+        assert f["string/axial_force"].shape == (6, result.n_nodes)
+        np.testing.assert_array_equal(f["string/time"][:], time[::10])
         assert f["surface/torque"][-1] > 0
 
 
