@@ -202,13 +202,15 @@ def run(plan: PlanLike, output: Path | str, overrides: Sequence[str] | None = No
     return RunReport(result, summary(result.path))
 
 
-def summary(run_file: Path | str, start: float | None = None) -> dict:
+def summary(run_file: Path | str, start: float | str | None = None,
+            end: float | str | None = None) -> dict:
     """Key metrics of a run file over [start, end] (default: the second half), SI units
-    (PRODUCT.md "Summary metrics"). RunFileError (exit code 2) for a file that is not a
-    drillsim run."""
+    (PRODUCT.md "Summary metrics"), with the metrics of the run's mode and a `units` map
+    of every key; `start`/`end` in s or with units ('30 s'). RunFileError (exit code 2)
+    for a file that is not a drillsim run, ConfigError (2) for a bad window."""
     from drillsim.summary import summarize
 
-    return summarize(run_file, start)
+    return summarize(run_file, start, end)
 
 
 def plot(run_file: Path | str, output: Path | str | None = None) -> Path:

@@ -1,4 +1,12 @@
-"""Summary metrics of a run (PRODUCT.md "Summary metrics"), read from its HDF5 file."""
+"""Summary metrics of a run (PRODUCT.md "Summary metrics"), read from its HDF5 file.
+
+`summarize(path, start, end)` computes them over one window [start, end] of the run (a
+phase of a program is just another window). Besides the metrics of every run, each
+operating mode adds what a driller reads for it (MODE_KEYS): a trip its hookload and drag
+against the static soft-string model, drilling its WOB, ROP and mechanical specific
+energy, off-bottom rotation its torque against the static model. `UNITS` gives the unit
+of every key; the result carries it as its `units` map.
+"""
 
 from __future__ import annotations
 
@@ -9,10 +17,58 @@ from pathlib import Path
 import h5py
 import numpy as np
 
-from drillsim.errors import DrillsimError
-from drillsim.units import RPM_TO_RAD_S
+from drillsim.errors import ConfigError, DrillsimError, Problem
+from drillsim.units import RPM_TO_RAD_S, UnitParseError, to_plan_unit
 
 STUCK_SPEED = 0.05  # rad/s: stuck-speed threshold when the run file names none
+# a tripping bit counts as hanging (axially stuck) below this fraction of the trip speed
+AXIAL_STUCK_FRACTION_OF_TRIP = 0.1
+
+TRIPS = ("pick_up", "slack_off")
+ON_BOTTOM = ("drilling", "sliding")
+
+# the unit of every key of the summary ("1" dimensionless, "-" not a number)
+UNITS = {
+    "from": "s", "to": "s", "mode": "-",
+    "wob_mean": "N", "wob_std": "N", "tob_mean": "N m", "rop_mean": "m/s",
+    "hookload_mean": "N", "surface_torque_mean": "N m",
+    "bit_rpm_mean": "rpm", "bit_rpm_min": "rpm", "bit_rpm_max": "rpm",
+    "stick_slip_severity": "1", "bit_stuck_fraction": "1", "bounce_fraction": "1",
+    "surface_wob_mean": "N", "weight_transfer_ratio": "1",
+    "wall_time_s": "s", "realtime_factor": "1", "complete": "-",
+    "energy_relative_residual": "1", "warnings": "-", "error": "-",
+    # drilling and sliding
+    "mse": "Pa",
+    # trips
+    "trip_speed": "m/s", "bit_axial_speed_mean": "m/s", "bit_axial_stuck_fraction": "1",
+    "static_trip_hookload": "N", "static_free_hookload": "N", "trip_drag": "N",
+    "static_trip_drag": "N", "drag_ratio": "1",
+    # off-bottom rotation
+    "static_off_bottom_torque": "N m", "torque_ratio": "1",
+}
+MODE_KEYS = {
+    "drilling": ("mse",),
+    "sliding": ("mse",),
+    "pick_up": ("trip_speed", "bit_axial_speed_mean", "bit_axial_stuck_fraction",
+                "static_trip_hookload", "static_free_hookload", "trip_drag",
+                "static_trip_drag", "drag_ratio"),
+    "rotating_off_bottom": ("static_off_bottom_torque", "torque_ratio"),
+}
+MODE_KEYS["slack_off"] = MODE_KEYS["pick_up"]
+
+
+def window_bound(value: float | str | None, option: str) -> float | None:
+    """A window bound in s from a number or a time with units ("30 s", "0.5 min");
+    ConfigError (exit 2) naming `option` otherwise."""
+    if value is None:
+        return None
+    try:
+        seconds = to_plan_unit(value, "time")
+    except UnitParseError as exc:
+        raise ConfigError([Problem(option, str(exc))]) from None
+    if not math.isfinite(seconds):
+        raise ConfigError([Problem(option, f"must be a finite time, got {value!r}")])
+    return seconds
 
 
 class RunFileError(DrillsimError):
@@ -42,9 +98,71 @@ def _finite_or_none(x: float):
     return float(x) if np.isfinite(x) else None
 
 
-def summarize(path: Path | str, start: float | None = None) -> dict:
-    """Metrics over [start, end] (default: the last half of the run), SI units."""
+def _ratio(a: float, b: float | None):
+    return _finite_or_none(a / b) if b is not None and abs(b) > 1e-9 else None
+
+
+def _trip_metrics(f, sel, t, hookload, params: dict) -> dict:
+    """Pick-up and slack-off: the hookload and drag of the run against the static
+    soft-string model at the same friction (drag = |hookload - free hookload|, the free
+    hookload the static string hanging without friction), the bit's axial speed (MD
+    rate, positive deeper) and the part of the window it hangs (under a tenth of the trip
+    speed)."""
+    static = params.get("static_torque_drag") or {}
+    mode = params.get("mode")
+    trip_speed = abs(float(params.get("scalars", {}).get("SP_BLOCK_SPEED", math.nan)))
+    depth = f["bit/depth"][:].astype(float)
+    speed = np.gradient(depth, t) if len(t) > 1 else np.zeros_like(depth)
+    speed = speed[sel]
+    moving = np.abs(speed) >= AXIAL_STUCK_FRACTION_OF_TRIP * trip_speed
+    trip_static = static.get("pick_up_hookload" if mode == "pick_up" else "slack_off_hookload")
+    free = static.get("rotating_hookload")
+    hookload_mean = float(np.mean(hookload))
+    drag = abs(hookload_mean - free) if free is not None else None
+    static_drag = abs(trip_static - free) if None not in (trip_static, free) else None
+    return {
+        "trip_speed": _finite_or_none(trip_speed),
+        "bit_axial_speed_mean": float(np.mean(speed)),
+        "bit_axial_stuck_fraction": float(np.mean(~moving)) if math.isfinite(trip_speed)
+        else None,
+        "static_trip_hookload": trip_static,
+        "static_free_hookload": free,
+        "trip_drag": drag,
+        "static_trip_drag": static_drag,
+        "drag_ratio": _ratio(drag, static_drag) if drag is not None else None,
+    }
+
+
+def _drilling_metrics(wob, tob, omega, rop, params: dict) -> dict:
+    """Mechanical specific energy at the bit (Teale 1965), from the window means:
+    MSE = WOB / A + mean(TOB omega) / (A ROP), A the bit area."""
+    radius = float(params.get("scalars", {}).get("SP_DT_A", math.nan))
+    area = math.pi * radius**2
+    rop_mean = float(np.mean(rop))
+    if not (area > 0) or rop_mean <= 1e-12:
+        return {"mse": None}
+    # MSE = WOB / A + (TOB ω) / (A ROP)
+    mse = float(np.mean(wob)) / area + float(np.mean(tob * omega)) / (area * rop_mean)
+    return {"mse": _finite_or_none(mse)}
+
+
+def _off_bottom_metrics(torque, params: dict) -> dict:
+    """Rotating off bottom: the surface torque against the static model's."""
+    static = (params.get("static_torque_drag") or {}).get("off_bottom_torque")
+    return {"static_off_bottom_torque": static,
+            "torque_ratio": _ratio(float(np.mean(torque)), static)}
+
+
+def summarize(path: Path | str, start: float | str | None = None,
+              end: float | str | None = None) -> dict:
+    """Metrics over [start, end] (default: the last half of the run), SI units; start
+    and end in s or as times with units ("30 s"). The keys of PRODUCT.md, `mode`, the
+    keys of the mode (MODE_KEYS), `error` and the `units` map of every key."""
     path = Path(path)
+    start = window_bound(start, "--from")
+    end = window_bound(end, "--to")
+    if start is not None and end is not None and end <= start:
+        raise ConfigError([Problem("--to", f"{end:g} s must be after --from ({start:g} s)")])
     f = open_run(path)
     with f:
         if "time" not in f or "bit/weight_on_bit" not in f:
@@ -55,11 +173,17 @@ def summarize(path: Path | str, start: float | None = None) -> dict:
         t_end = float(t[-1])
         t0 = 0.5 * t_end if start is None else float(start)
         sel = t >= t0 - 1e-12
+        if end is not None:
+            sel &= t <= end + 1e-12
         if not sel.any():
-            raise RunFileError(f"--from {t0} is after the end of the run ({t_end:.3f} s)")
+            if t0 > t_end:
+                raise RunFileError(f"--from {t0} is after the end of the run ({t_end:.3f} s)")
+            raise RunFileError(f"no sample between --from {t0:g} s and --to {end:g} s "
+                               f"(the run holds {float(t[0]):g} - {t_end:.3f} s)")
+        t1 = float(t[sel][-1])
 
         def get(name):
-            return f[name][:][sel]
+            return f[name][:][sel].astype(float)  # float32 files too, in float64
 
         wob = get("bit/weight_on_bit")
         tob = get("bit/torque_on_bit")
@@ -83,9 +207,11 @@ def summarize(path: Path | str, start: float | None = None) -> dict:
         ratio = wob_mean / surface_wob_mean if abs(surface_wob_mean) > 1e-6 else math.nan
         audit = json.loads(f.attrs.get("energy_audit", "{}"))
         warnings = json.loads(f.attrs.get("warnings", "[]"))
+        mode = params.get("mode")
         result = {
             "from": t0,
-            "to": t_end,
+            "to": t1 if end is not None else t_end,
+            "mode": mode,
             "wob_mean": wob_mean,
             "wob_std": float(np.std(wob)),
             "tob_mean": float(np.mean(tob)),
@@ -105,5 +231,13 @@ def summarize(path: Path | str, start: float | None = None) -> dict:
             "complete": bool(f.attrs.get("complete", False)),
             "energy_relative_residual": audit.get("relative_residual"),
             "warnings": warnings,
+            "error": f.attrs.get("error") or None,
         }
+        if mode in TRIPS:
+            result.update(_trip_metrics(f, sel, t, hookload, params))
+        elif mode in ON_BOTTOM:
+            result.update(_drilling_metrics(wob, tob, omega, rop, params))
+        elif mode == "rotating_off_bottom":
+            result.update(_off_bottom_metrics(torque, params))
+    result["units"] = {key: UNITS[key] for key in result}
     return result

@@ -146,25 +146,8 @@ def stderr_console():
 
 # --------------------------------------------------------------------------- text
 def summary_text(d: dict) -> str:
-    """The readable table of a run's summary (`drillsim run` and `drillsim summary`)."""
+    """The readable table of a run's summary (`drillsim run` and `drillsim summary`),
+    by the run's mode (drillsim.summary_text)."""
+    from drillsim.summary_text import summary_text as by_mode
 
-    def fmt(key, scale, unit, digits=1):
-        v = d.get(key)
-        return "n/a" if v is None else f"{round(v * scale, digits) + 0.0:.{digits}f} {unit}"
-
-    rows = [
-        ("window", f"{d['from']:.2f} - {d['to']:.2f} s"),
-        ("WOB mean / std", f"{fmt('wob_mean', 1e-3, 'kN')} / {fmt('wob_std', 1e-3, 'kN')}"),
-        ("surface WOB mean", fmt("surface_wob_mean", 1e-3, "kN")),
-        ("TOB mean", fmt("tob_mean", 1e-3, "kN m", 2)),
-        ("ROP mean", fmt("rop_mean", 3600.0, "m/h")),
-        ("hookload mean", fmt("hookload_mean", 1e-3, "kN")),
-        ("surface torque mean", fmt("surface_torque_mean", 1e-3, "kN m", 2)),
-        ("bit speed mean (min-max)", f"{d['bit_rpm_mean']:.1f} rpm ({d['bit_rpm_min']:.1f}-{d['bit_rpm_max']:.1f})"),
-        ("stick-slip severity", "n/a" if d["stick_slip_severity"] is None else f"{d['stick_slip_severity']:.2f}"),
-        ("bit stuck / bouncing", f"{d['bit_stuck_fraction']:.0%} / {d['bounce_fraction']:.0%} of the window"),
-    ]
-    text = "\n".join(f"  {k:<26} {v}" for k, v in rows)
-    for w in d.get("warnings", []):
-        text += f"\n  warning: {w}"
-    return text
+    return by_mode(d)

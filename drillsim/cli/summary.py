@@ -14,17 +14,21 @@ COMMAND_NAME = "summary"
 
 def summary(
     run_file: Path = typer.Argument(..., help="HDF5 file written by drillsim run."),
-    start: Optional[float] = typer.Option(None, "--from", help="Start of the window, s (default: half the run)."),
+    start: Optional[str] = typer.Option(
+        None, "--from", help="Start of the window: s, or a time with units ('30 s', "
+        "'0.5 min'); default: half the run."),
+    end: Optional[str] = typer.Option(
+        None, "--to", help="End of the window, as --from; default: the end of the run."),
     as_json: bool = typer.Option(False, "--json", help="Print one JSON object on stdout."),
 ):
-    """Key metrics of a run over a time window.
+    """Key metrics of a run over a time window, by its operating mode.
 
-    Example: drillsim summary run.h5 --from 10 --json
+    Example: drillsim summary run.h5 --from "30 s" --to "1 min" --json
     """
     with exit_codes():
         from drillsim import api
 
-        data = api.summary(run_file, start)
+        data = api.summary(run_file, start, end)
     if as_json:
         print_json(data)
     else:
