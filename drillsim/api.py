@@ -177,6 +177,8 @@ class RunReport:
         data["output"] = str(self.result.path)
         data["n_nodes"] = self.result.n_nodes
         data["dt"] = self.result.dt
+        if "units" in data:  # the units map names every key
+            data["units"] = {**data["units"], "output": "-", "n_nodes": "1", "dt": "s"}
         return data
 
 

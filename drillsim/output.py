@@ -79,7 +79,7 @@ def string_every(interval: float, string_interval: float | None) -> int:
     (the schema checks an explicit value); unset, the nearest multiple of `interval` to
     DEFAULT_STRING_INTERVAL, at least 1."""
     target = DEFAULT_STRING_INTERVAL if string_interval is None else string_interval
-    return max(1, int(round(target / interval)))
+    return max(1, round(target / interval))
 
 
 def check_writable(path: Path, overwrite: bool) -> None:
@@ -126,7 +126,7 @@ class RunWriter:
     @classmethod
     def create(cls, path: Path, md_nodes: np.ndarray, config_yaml: str, resolved: dict,
                settings: dict, motor: bool, agitator: bool, every: int = 1,
-               precision: str = "float64") -> "RunWriter":
+               precision: str = "float64") -> RunWriter:
         # the layout is written under a temporary name and renamed into place when it is
         # complete: a process killed meanwhile leaves no half-made file at `path`
         path = Path(path)

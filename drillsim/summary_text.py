@@ -10,6 +10,8 @@ The metrics come from drillsim.summary.summarize, SI; the text shows drilling un
 
 from __future__ import annotations
 
+import math
+
 MODE_TITLES = {
     "drilling": "drilling (rotary, autodriller on surface WOB)",
     "sliding": "sliding (motor drilling, top drive locked)",
@@ -21,7 +23,7 @@ MODE_TITLES = {
 
 def _fmt(d: dict, key: str, scale: float, unit: str, digits: int = 1) -> str:
     value = d.get(key)
-    if value is None or value != value:  # missing, None or NaN
+    if value is None or math.isnan(value):  # missing or NaN
         return "n/a"
     return f"{round(value * scale, digits) + 0.0:.{digits}f} {unit}"
 
@@ -34,8 +36,8 @@ def _percent(d: dict, key: str) -> str:
 def _speed_rows(d: dict) -> list[tuple[str, str]]:
     severity = d.get("stick_slip_severity")
     return [
-        ("bit speed mean (min-max)", f"{d['bit_rpm_mean']:.1f} rpm "
-                                     f"({d['bit_rpm_min']:.1f}-{d['bit_rpm_max']:.1f})"),
+        ("bit speed mean (min-max)", (f"{d['bit_rpm_mean']:.1f} rpm "
+                                     f"({d['bit_rpm_min']:.1f}-{d['bit_rpm_max']:.1f})")),
         ("stick-slip severity", "n/a" if severity is None else f"{severity:.2f}"),
     ]
 
@@ -56,8 +58,8 @@ def _drilling_rows(d: dict) -> list[tuple[str, str]]:
         ("hookload mean", _fmt(d, "hookload_mean", 1e-3, "kN")),
         ("surface torque mean", _fmt(d, "surface_torque_mean", 1e-3, "kN m", 2)),
         *_speed_rows(d),
-        ("bit stuck / bouncing", f"{_percent(d, 'bit_stuck_fraction')} / "
-                                 f"{_percent(d, 'bounce_fraction')} of the window"),
+        ("bit stuck / bouncing", (f"{_percent(d, 'bit_stuck_fraction')} / "
+                                 f"{_percent(d, 'bounce_fraction')} of the window")),
     ]
 
 
@@ -72,22 +74,22 @@ def _bit_trip_speed(d: dict) -> str:
 
 def _trip_rows(d: dict) -> list[tuple[str, str]]:
     rows = [
-        ("hookload mean", f"{_fmt(d, 'hookload_mean', 1e-3, 'kN')} (static model "
-                          f"{_fmt(d, 'static_trip_hookload', 1e-3, 'kN')})"),
+        ("hookload mean", (f"{_fmt(d, 'hookload_mean', 1e-3, 'kN')} (static model "
+                          f"{_fmt(d, 'static_trip_hookload', 1e-3, 'kN')})")),
         ("free hookload (static, mu=0)", _fmt(d, "static_free_hookload", 1e-3, "kN")),
-        ("drag", f"{_fmt(d, 'trip_drag', 1e-3, 'kN')} (static model "
+        ("drag", (f"{_fmt(d, 'trip_drag', 1e-3, 'kN')} (static model "
                  f"{_fmt(d, 'static_trip_drag', 1e-3, 'kN')}, ratio "
-                 f"{_fmt(d, 'drag_ratio', 1.0, '', 2).strip()})"),
-        ("trip speed set / at the bit", f"{_fmt(d, 'trip_speed', 1.0, 'm/s', 3)} / "
-                                        f"{_bit_trip_speed(d)}"),
-        ("bit hanging (axially stuck)", f"{_percent(d, 'bit_axial_stuck_fraction')} of the "
-                                        f"window"),
+                 f"{_fmt(d, 'drag_ratio', 1.0, '', 2).strip()})")),
+        ("trip speed set / at the bit", (f"{_fmt(d, 'trip_speed', 1.0, 'm/s', 3)} / "
+                                        f"{_bit_trip_speed(d)}")),
+        ("bit hanging (axially stuck)", (f"{_percent(d, 'bit_axial_stuck_fraction')} of the "
+                                        f"window")),
         ("surface torque mean", _fmt(d, "surface_torque_mean", 1e-3, "kN m", 2)),
     ]
     if _rotates(d):
         rows += _speed_rows(d)
-        rows.append(("bit stuck (rotation)", f"{_percent(d, 'bit_stuck_fraction')} of the "
-                                             f"window"))
+        rows.append(("bit stuck (rotation)", (f"{_percent(d, 'bit_stuck_fraction')} of the "
+                                             f"window")))
     else:
         rows.append(("bit rotation", "none (not rotating)"))
     return rows
@@ -95,11 +97,11 @@ def _trip_rows(d: dict) -> list[tuple[str, str]]:
 
 def _off_bottom_rows(d: dict) -> list[tuple[str, str]]:
     return [
-        ("WOB mean / std", f"{_fmt(d, 'wob_mean', 1e-3, 'kN')} / "
-                           f"{_fmt(d, 'wob_std', 1e-3, 'kN')} (off bottom)"),
+        ("WOB mean / std", (f"{_fmt(d, 'wob_mean', 1e-3, 'kN')} / "
+                           f"{_fmt(d, 'wob_std', 1e-3, 'kN')} (off bottom)")),
         ("hookload mean", _fmt(d, "hookload_mean", 1e-3, "kN")),
-        ("surface torque mean", f"{_fmt(d, 'surface_torque_mean', 1e-3, 'kN m', 2)} (static "
-                                f"model {_fmt(d, 'static_off_bottom_torque', 1e-3, 'kN m', 2)})"),
+        ("surface torque mean", (f"{_fmt(d, 'surface_torque_mean', 1e-3, 'kN m', 2)} (static "
+                                f"model {_fmt(d, 'static_off_bottom_torque', 1e-3, 'kN m', 2)})")),
         *_speed_rows(d),
         ("bit stuck", f"{_percent(d, 'bit_stuck_fraction')} of the window"),
     ]

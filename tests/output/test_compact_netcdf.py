@@ -91,9 +91,9 @@ def test_cf_attributes(drilling):
         missing = []
 
         def visit(name, obj):
-            if isinstance(obj, h5py.Dataset):
-                if not obj.attrs.get("long_name") or not obj.attrs.get("units"):
-                    missing.append(name)
+            if isinstance(obj, h5py.Dataset) and not (obj.attrs.get("long_name")
+                                                      and obj.attrs.get("units")):
+                missing.append(name)
 
         f.visititems(visit)
         assert missing == []
@@ -120,9 +120,10 @@ def test_time_series_are_chunked_and_compressed(drilling):
     unfiltered = []
 
     def visit(name, obj):
-        if isinstance(obj, h5py.Dataset) and name != "string/md":
-            if obj.compression != "gzip" or not obj.shuffle or obj.chunks is None:
-                unfiltered.append(name)
+        compressed = getattr(obj, "compression", None) == "gzip" and obj.shuffle
+        if isinstance(obj, h5py.Dataset) and name != "string/md" and not (
+                compressed and obj.chunks is not None):
+            unfiltered.append(name)
 
     with h5py.File(drilling, "r") as f:
         f.visititems(visit)

@@ -17,7 +17,6 @@ import math
 from pathlib import Path
 
 import h5py
-import numpy as np
 import pytest
 
 from drillsim.config.loader import load_plan
@@ -155,3 +154,10 @@ def test_bad_window_exits_2(runs, args, option):
     result = invoke_cli(["summary", runs["drilling"], "--json", *args], code=2)
     assert result.stdout == ""
     assert option in result.stderr, result.stderr
+
+
+def test_run_json_units_name_every_key(tmp_path):
+    data = json.loads(invoke_cli(["run", HORIZONTAL, "-o", tmp_path / "r.h5", "--duration",
+                                  "0.5", "--json"]).stdout)
+    assert set(data["units"]) == set(data) - {"units"}
+    assert data["units"]["dt"] == "s"
