@@ -177,8 +177,6 @@ class RunReport:
         data["output"] = str(self.result.path)
         data["n_nodes"] = self.result.n_nodes
         data["dt"] = self.result.dt
-        if "units" in data:  # the units map names every key
-            data["units"] = {**data["units"], "output": "-", "n_nodes": "1", "dt": "s"}
         return data
 
 
@@ -213,6 +211,14 @@ def summary(run_file: Path | str, start: float | str | None = None,
     from drillsim.summary import summarize
 
     return summarize(run_file, start, end)
+
+
+def summary_text(summary_dict: dict) -> str:
+    """The readable table of a summary (as `drillsim summary` prints it), by the run's
+    mode: what a driller reads on bottom, on a trip or rotating off bottom."""
+    from drillsim.summary_text import summary_text as by_mode
+
+    return by_mode(summary_dict)
 
 
 def plot(run_file: Path | str, output: Path | str | None = None) -> Path:

@@ -147,7 +147,7 @@ def stderr_console():
 # --------------------------------------------------------------------------- text
 def summary_text(d: dict) -> str:
     """The readable table of a run's summary (`drillsim run` and `drillsim summary`),
-    by the run's mode (drillsim.summary_text)."""
-    from drillsim.summary_text import summary_text as by_mode
+    by the run's mode (drillsim.api.summary_text)."""
+    from drillsim import api
 
-    return by_mode(d)
+    return api.summary_text(d)

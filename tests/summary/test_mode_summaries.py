@@ -156,8 +156,9 @@ def test_bad_window_exits_2(runs, args, option):
     assert option in result.stderr, result.stderr
 
 
-def test_run_json_units_name_every_key(tmp_path):
+def test_run_json_carries_the_summary_units(tmp_path):
+    """`drillsim run --json` is the summary plus output, n_nodes (a count) and dt (s): the
+    summary's units map names every summary key."""
     data = json.loads(invoke_cli(["run", HORIZONTAL, "-o", tmp_path / "r.h5", "--duration",
                                   "0.5", "--json"]).stdout)
-    assert set(data["units"]) == set(data) - {"units"}
-    assert data["units"]["dt"] == "s"
+    assert set(data["units"]) == set(data) - {"units", "output", "n_nodes", "dt"}
