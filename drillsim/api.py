@@ -520,6 +520,7 @@ def sweep(study: Path | str, *, workers: int | None = None, scheduler: str | Non
 
 
 __all__ = [
-    "load", "validate", "torque_drag", "torque_and_drag", "run", "summary", "plot",
+    "load", "validate", "torque_drag", "torque_and_drag", "run", "summary", "summary_text",
+    "plot",
     "tune_friction", "fit_agitator", "sweep", "RunReport", "AgitatorReport", "SweepReport",
 ]
