@@ -247,13 +247,23 @@ def run(plan: PlanLike, output: Path | str, overrides: Sequence[str] | None = No
     return RunReport(result, summary(result.path))
 
 
-def summary(run_file: Path | str, start: float | None = None) -> dict:
+def summary(run_file: Path | str, start: float | str | None = None,
+            end: float | str | None = None) -> dict:
     """Key metrics of a run file over [start, end] (default: the second half), SI units
-    (PRODUCT.md "Summary metrics"). RunFileError (exit code 2) for a file that is not a
-    drillsim run."""
+    (PRODUCT.md "Summary metrics"), with the metrics of the run's mode and a `units` map
+    of every key; `start`/`end` in s or with units ('30 s'). RunFileError (exit code 2)
+    for a file that is not a drillsim run, ConfigError (2) for a bad window."""
     from drillsim.summary import summarize
 
-    return summarize(run_file, start)
+    return summarize(run_file, start, end)
+
+
+def summary_text(summary_dict: dict) -> str:
+    """The readable table of a summary (as `drillsim summary` prints it), by the run's
+    mode: what a driller reads on bottom, on a trip or rotating off bottom."""
+    from drillsim.summary_text import summary_text as by_mode
+
+    return by_mode(summary_dict)
 
 
 def plot(run_file: Path | str, output: Path | str | None = None, *,
@@ -641,7 +651,8 @@ def sweep(study: Path | str, *, workers: int | None = None, scheduler: str | Non
 
 
 __all__ = [
-    "load", "validate", "torque_drag", "torque_and_drag", "run", "summary", "plot", "init",
+    "load", "validate", "torque_drag", "torque_and_drag", "run", "summary", "summary_text",
+    "plot", "init",
     "tune_friction", "fit_agitator", "sweep", "RunReport", "AgitatorReport", "SweepReport",
     "UnitNotice",
 ]

@@ -194,6 +194,7 @@ def write_state(f, carried: dict, ident: dict, references: dict) -> None:
             ds = group.create_dataset(name, data=values)
             ds.attrs["units"] = units
             ds.attrs["description"] = description
+            ds.attrs["long_name"] = description  # the CF name of the attribute
     group.attrs["time"] = float(carried["time"])
     group.attrs["samples"] = int(carried["samples"])
 

@@ -84,7 +84,7 @@ def test_along_string_envelope_over_the_window(runs):
     assert fill.get_label().startswith("min - max, 1.00 - 2.50 s")
     assert "mean" in line_labels(ax) and "at t = 2.50 s" in line_labels(ax)
     with h5py.File(runs["drilling"]) as f:
-        t = f["time"][:]
+        t = f["string/time"][:]  # the along-string histories have their own time
         sel = (t >= 1.0 - 1e-12) & (t <= 2.5 + 1e-12)
         force = f["string/axial_force"][:][sel] * 1e-3
     top = fill.get_paths()[0].vertices[:, 1]
