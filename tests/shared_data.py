@@ -22,3 +22,7 @@ def shared_fielddata_or_skip() -> Path:
         pytest.skip(f"Volve field data not found in {folder} (set DRILLSIM_SHARED_DIR to the "
                     f"folder holding fielddata/)")
     return folder
+
+
+def shared_fielddata_available() -> bool:
+    return (shared_fielddata() / "volve_F9A_survey.csv").is_file()

@@ -5,6 +5,11 @@ select a different code path (modes, top-drive controls, bit models, coupling, L
 re-runs each and requires every dataset to be identical to the last bit. A refactor
 must leave them unchanged; a physics change regenerates them in its own commit, with a
 CHANGELOG line that says what moved and by how much.
+
+The kernels compile with fast-math (reassociation, fused multiply-add), so the host
+CPU's vector width and FMA unit change the last bits of a result. Golden runs are
+therefore made and checked in a subprocess that compiles for the baseline x86-64 CPU
+(`PORTABLE_ENV`): the same bits on every x86-64 machine, whatever it was made on.
 """
 
 from __future__ import annotations
@@ -52,6 +57,34 @@ CASES: dict[str, tuple[str, list[str], float]] = {
 }
 
 NEEDS_SHARED = {"volve_f9a"}
+
+# the environment of a golden run: numba compiles for the generic x86-64 CPU (no FMA,
+# 128-bit vectors; numba keys its cache by CPU name, so these kernels sit beside the
+# host's), and numpy's run-time dispatch to AVX2/AVX-512 loops is off
+PORTABLE_ENV = {
+    "NUMBA_CPU_NAME": "generic",
+    "NUMBA_CPU_FEATURES": "",
+    "NPY_DISABLE_CPU_FEATURES": "X86_V3 X86_V4 AVX512_ICL AVX512_SPR",
+}
+
+
+def run_portable(names: list[str], out_dir: Path, timeout: float = 1800.0):
+    """Run golden cases with `PORTABLE_ENV` (scripts/make_golden.py) into `out_dir`.
+
+    A kernel compiled inside a process can differ in the last bit from the same kernel
+    loaded from numba's cache (tests/conftest.py), so a first subprocess runs every case
+    for 0.2 s to fill the cache and a second, loading every kernel from it, runs them.
+    """
+    import os
+    import subprocess
+    import sys
+
+    env = {**os.environ, **PORTABLE_ENV, "DRILLSIM_GOLDEN_PORTABLE": "1"}
+    script = str(ROOT / "scripts" / "make_golden.py")
+    subprocess.run([sys.executable, script, "--warm", *names], env=env, cwd=ROOT,
+                   capture_output=True, text=True, timeout=timeout, check=False)
+    return subprocess.run([sys.executable, script, "--out", str(out_dir), *names], env=env,
+                          cwd=ROOT, capture_output=True, text=True, timeout=timeout)
 
 
 def run_case(name: str, output: Path):
