@@ -89,7 +89,7 @@ def validate(plan: PlanLike, overrides: Sequence[str] | None = None) -> dict:
     plan = loaded.plan
     trajectory, bundle = _bundle(loaded)
     try:
-        build_model(plan, trajectory, bundle, base_dir=loaded.base_dir)
+        model = build_model(plan, trajectory, bundle, base_dir=loaded.base_dir)
     except ConfigError as exc:
         raise loaded.annotate(exc) from None
     depth = hole_depth(plan)
@@ -101,6 +101,7 @@ def validate(plan: PlanLike, overrides: Sequence[str] | None = None) -> dict:
         torsional = torsional_frequencies(bundle, 5).tolist()
     except ValueError as exc:  # a string whose modes cannot be computed (as at `run`)
         raise ConfigError([Problem("string", str(exc))], str(loaded.path)) from None
+    _refuse_absurd_step(loaded, model, limit)
     static = soft_string_torque_drag(normal_force_bundle(plan, bundle),
                                      block_weight=plan.rig.block_weight)
     return {
@@ -122,6 +123,24 @@ def validate(plan: PlanLike, overrides: Sequence[str] | None = None) -> dict:
         "default_time_step": limit.default_dt,
         **resolved_variants(plan),
     }
+
+
+def _refuse_absurd_step(loaded: LoadedPlan, model, limit) -> None:
+    """ConfigError (as at `run`) when the fixed-step integrator would need a step count
+    no run can take (drillsim.stability.step_budget_problem)."""
+    from drillsim import layout as L
+    from drillsim.stability import choose_step, step_budget_problem
+
+    plan = loaded.plan
+    integ = plan.simulation.integrator
+    if integ.method != "fixed":
+        return
+    agitator_hz = float(model.SP[L.SP_AG_FREQ]) if model.agitator_node >= 0 else 0.0
+    dt, every = choose_step(integ.dt, limit, plan.simulation.output.interval, force=True,
+                            agitator_frequency=agitator_hz)
+    refused = step_budget_problem(plan, model.bundle, limit, dt, every, agitator_hz)
+    if refused is not None:
+        raise loaded.annotate(ConfigError([Problem(*refused)]))
 
 
 def torque_drag(plan: PlanLike, overrides: Sequence[str] | None = None, *,

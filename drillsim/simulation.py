@@ -31,7 +31,7 @@ from drillsim.model import Model, build_model
 from drillsim.output import RunWriter, check_writable
 from drillsim.params import build_bundle
 from drillsim.solvers.fixed import Chunk, FixedStepSolver
-from drillsim.stability import choose_step, model_step_limit
+from drillsim.stability import choose_step, model_step_limit, step_budget_problem
 from drillsim.trajectory import trajectory_from_config
 
 CHUNK_WALL_TARGET = 0.25  # s of wall time per chunk (progress and interrupt latency)
@@ -64,10 +64,14 @@ class _StopSignals:
         self.signum: int | None = None
         self.armed = False
         self._old: dict = {}
+        # 1-element int arrays the kernels read while they run (FixedStepSolver.stop_flag)
+        self.flags: list[np.ndarray] = []
 
     def _handler(self, signum, frame):
         again = self.signum is not None
         self.signum = signum
+        for flag in self.flags:
+            flag[0] = 1
         if again and not self.armed:
             raise KeyboardInterrupt
 
@@ -125,6 +129,10 @@ def make_solver(model: Model):
                                 agitator_frequency=agitator_hz)
     except ValueError as exc:
         raise ConfigError([Problem("simulation.integrator.dt", str(exc))]) from None
+    # a step count no run could take (a component of micrometres): refused, exit code 2
+    refused = step_budget_problem(plan, model.bundle, limit, dt, every, agitator_hz)
+    if refused is not None:
+        raise ConfigError([Problem(*refused)]) from None
     return FixedStepSolver(model, dt, every), limit
 
 
@@ -190,6 +198,8 @@ def _run(loaded, output: Path, progress, duration, stop: _StopSignals,
         solver, limit = make_solver(model)
     except ConfigError as exc:
         raise loaded.annotate(exc) from None
+    if hasattr(solver, "stop_flag"):  # the fixed-step loop stops inside a chunk too
+        stop.flags.append(solver.stop_flag)
     plan = model.plan
     duration = float(duration if duration is not None else plan.simulation.duration)
     interval = solver.sample_interval
@@ -249,6 +259,8 @@ def _run(loaded, output: Path, progress, duration, stop: _StopSignals,
             done += len(chunk.time)
             if len(chunk.time):
                 last_energy = chunk.energy[-1]
+            if chunk.status == 2:  # the stop flag: a signal came inside the chunk
+                break
             if chunk.status != 0:
                 t_fail = float(chunk.time[-1]) if len(chunk.time) else 0.0
                 md = (f" at node {chunk.node} (MD {model.bundle.md_node[chunk.node]:.1f} m)"

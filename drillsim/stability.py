@@ -93,3 +93,66 @@ def choose_step(requested: float | None, limit: StepLimit, output_interval: floa
         target = min(target, 1.0 / (STEPS_PER_AGITATOR_PERIOD * agitator_frequency))
     every = max(1, int(math.ceil(output_interval / target - 1e-9)))
     return output_interval / every, every
+
+
+# --------------------------------------------------------------------------- step budget
+# A plan is refused (exit 2) when the fixed-step integrator would need more steps than
+# any run can take: below MIN_TIME_STEP a simulated second costs more than 10 million
+# steps (hours of wall time for the shipped examples), and a sample of more than
+# MAX_STEPS_PER_SAMPLE steps leaves the run without output or progress for minutes.
+MIN_TIME_STEP = 1.0e-7  # s
+MAX_STEPS_PER_SAMPLE = 100_000_000
+
+
+def stiffest_segment(bundle) -> int:
+    """Index of the segment with the highest local natural frequency, the one whose
+    spring and mass set the stable step: omega_i = 2 sqrt(k_i / m_i), axial and
+    torsional."""
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+        # omega_i = 2 sqrt(k_i / m_i): the highest frequency of a chain of equal cells
+        omega_axial = 2.0 * np.sqrt(bundle.k_axial / bundle.mass)
+        omega_torsion = 2.0 * np.sqrt(bundle.k_torsion / bundle.inertia)
+    omega = np.fmax(np.nan_to_num(omega_axial, nan=np.inf),
+                    np.nan_to_num(omega_torsion, nan=np.inf))
+    return int(np.argmax(omega))
+
+
+def step_budget_problem(plan, bundle, limit: StepLimit, dt: float, every: int,
+                        agitator_frequency: float = 0.0) -> tuple[str, str] | None:
+    """(YAML path, message) when the fixed step `dt` (every `every` steps a sample) is
+    beyond what a run can take, else None. The message names what forces the step: the
+    plan's dt, the agitator frequency, or the component whose segment is stiffest (its
+    length, the step it forces, and the smallest length that keeps dt >= MIN_TIME_STEP).
+    """
+    integ = plan.simulation.integrator
+    if dt >= MIN_TIME_STEP and every <= MAX_STEPS_PER_SAMPLE:
+        return None
+    per_second = 1.0 / dt if dt > 0 else math.inf
+    cost = (f"dt = {dt:.3g} s means {per_second:.3g} steps per simulated second and "
+            f"{every:.3g} steps per output sample (limits: dt >= {MIN_TIME_STEP:g} s, "
+            f"{MAX_STEPS_PER_SAMPLE:.0e} steps per sample); no run could finish")
+    if dt >= MIN_TIME_STEP:  # a sample interval far longer than the step
+        return ("simulation.output.interval",
+                f"{cost}; use a shorter simulation.output.interval "
+                f"(at most {MAX_STEPS_PER_SAMPLE * dt:.3g} s)")
+    if integ.dt is not None and integ.dt <= limit.stable_time_step:
+        return ("simulation.integrator.dt",
+                f"{cost}; use dt >= {MIN_TIME_STEP:g} s (the stable limit of this string is "
+                f"{limit.stable_time_step:.3g} s)")
+    agitator_step = (1.0 / (STEPS_PER_AGITATOR_PERIOD * agitator_frequency)
+                     if agitator_frequency > 0 else math.inf)
+    if agitator_step < limit.default_dt and agitator_step < MIN_TIME_STEP:
+        return ("string", f"{cost}: the agitator frequency {agitator_frequency:.3g} Hz needs "
+                          f"{STEPS_PER_AGITATOR_PERIOD} steps per period; check its frequency "
+                          "or frequency_per_flow and the flow rate")
+    i = stiffest_segment(bundle)
+    index = int(bundle.component_index[i])
+    component = plan.string[index]
+    length = float(getattr(component, "length", bundle.length[i]) or bundle.length[i])
+    label = component.type + (f" '{component.name}'" if getattr(component, "name", None) else "")
+    # the stable step of a uniform segment grows with its length (omega ~ c / L)
+    shortest = length * MIN_TIME_STEP / dt
+    return (f"string.{index}",
+            f"{cost}: the {label} (string[{index}]), {length:.3g} m long, forces a stable "
+            f"step of {limit.stable_time_step:.3g} s; make it at least {shortest:.3g} m long "
+            "(or merge it into its neighbour), or check its linear_mass, od, id and material")

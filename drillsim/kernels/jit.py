@@ -26,11 +26,16 @@ from numba import njit
 FASTMATH = {"nsz", "arcp", "contract", "afn", "reassoc"}
 
 
-def kernel(fn=None, *, inline: bool = False):
-    """`@kernel` or `@kernel(inline=True)` (see the module docstring)."""
+def kernel(fn=None, *, inline: bool = False, nogil: bool = False):
+    """`@kernel` or `@kernel(inline=True)` (see the module docstring).
+
+    `nogil=True` releases the GIL while the kernel runs (the same machine code): the
+    fixed-step loop runs in a worker thread so that the main thread stays free to take
+    SIGINT/SIGTERM and raise the loop's stop flag (drillsim.solvers.fixed)."""
     if fn is None:
-        return lambda f: kernel(f, inline=inline)
-    return njit(cache=True, fastmath=FASTMATH, inline="always" if inline else "never")(fn)
+        return lambda f: kernel(f, inline=inline, nogil=nogil)
+    return njit(cache=True, fastmath=FASTMATH, inline="always" if inline else "never",
+                nogil=nogil)(fn)
 
 
 def exact_kernel(fn):

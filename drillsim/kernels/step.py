@@ -409,8 +409,12 @@ def step(y, fs, NP, SP, E, t, h, f, tau, v_old, w_old, aux):
     store_aux(aux, wob, tob, rop, hookload, f_ag, dp, t_motor, contact, v_blk)
 
 
-@kernel
-def advance(y, fs, NP, SP, E, k0, h, n_samples, every, out, onode, aux, energy):
+# the stop flag is read every STOP_CHECK_MASK + 1 steps (a power of two): a few ms
+STOP_CHECK_MASK = 4095
+
+
+@kernel(nogil=True)
+def advance(y, fs, NP, SP, E, k0, h, n_samples, every, out, onode, aux, energy, stop):
     """Run n_samples * every steps from step number k0, a sample every `every` steps.
 
     Time is (k0 + k) h from the global step count, so the result does not depend on how
@@ -420,8 +424,13 @@ def advance(y, fs, NP, SP, E, k0, h, n_samples, every, out, onode, aux, energy):
     energy (n_samples, N_E + 1): the cumulative work terms E and, last, the mechanical
     energy at each sample.
 
+    stop (1,) int64: checked every STOP_CHECK_MASK + 1 steps; non-zero ends the chunk at
+    once (the signal handler sets it while this runs in a worker thread), so a sample of
+    millions of steps still answers SIGINT/SIGTERM within milliseconds.
+
     Returns (samples written, status, node): status 0 ok, 1 non-finite state (node: the
-    first node found non-finite, -1 for a surface state).
+    first node found non-finite, -1 for a surface state), 2 stopped by the flag (the
+    state is then part-way into the next sample; the run ends).
     """
     n = NP.shape[1]
     f = np.zeros(n + 1)
@@ -433,6 +442,8 @@ def advance(y, fs, NP, SP, E, k0, h, n_samples, every, out, onode, aux, energy):
         for _ in range(every):
             step(y, fs, NP, SP, E, k * h, h, f, tau, v_old, w_old, aux)
             k += 1
+            if (k & STOP_CHECK_MASK) == 0 and stop[0] != 0:
+                return s, 2, -1
         # the agitator force at the sample time; spring forces at the sampled state
         aux[A_AG] = agitator_force_at(k * h, SP)
         sample_springs(y, NP, SP, f, tau, aux)
