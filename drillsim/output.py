@@ -29,6 +29,7 @@ import numpy as np
 
 from drillsim import __version__
 from drillsim import layout as L
+from drillsim import output_guard
 
 # (group/name, layout channel, units, description), all from the declaration in
 # drillsim.layout.tables: bit/ and surface/ always, motor/ and agitator/ when present
@@ -46,13 +47,12 @@ def check_writable(path: Path, overwrite: bool) -> None:
     """Raise OSError/FileExistsError before the run if `path` cannot be written."""
     if path.exists() and not overwrite:
         raise FileExistsError(f"{path} exists; use --overwrite to replace it")
+    output_guard.check_replaceable(path)  # a device, FIFO, folder or symlink: never
     folder = path.parent if str(path.parent) else Path(".")
     if not folder.exists():
         raise FileNotFoundError(f"output folder {folder} does not exist")
-    probe = folder / f".{path.name}.probe"
-    with open(probe, "wb") as fh:
-        fh.write(b"x")
-    probe.unlink()
+    # created with O_EXCL | O_NOFOLLOW under a random name: a planted symlink is not used
+    output_guard.probe_writable(folder, path.name)
 
 
 @dataclass
@@ -65,6 +65,7 @@ class RunWriter:
     agitator: bool
     rows: int = 0
     chunk: int = 256  # rows per HDF5 chunk
+    identity: tuple[int, int] | None = None  # (device, inode) of the file it created
 
     # left free on the disk after every append, for the closing attributes (the error,
     # the energy audit) and the metadata an append adds
@@ -76,10 +77,12 @@ class RunWriter:
         # the layout is written under a temporary name and renamed into place when it is
         # complete: a process killed meanwhile leaves no half-made file at `path`
         path = Path(path)
-        part = path.with_name(f".{path.name}.{os.getpid()}.part")
+        # created exclusively (O_EXCL | O_NOFOLLOW) under a random name
+        part = output_guard.create_exclusive(path.parent, f".{path.name}.", ".part")
         try:
             writer = cls._create_layout(part, md_nodes, config_yaml, resolved, settings,
                                         motor, agitator, chunk)
+            writer.identity = output_guard.identity_of(part)  # a rename keeps it
             os.replace(part, path)
         finally:
             part.unlink(missing_ok=True)
@@ -147,8 +150,9 @@ class RunWriter:
         end = start + m
         self._check_space(start, end)
 
-        # "r+": a file deleted during the run is an error, not silently created anew
-        with h5py.File(self.path, "r+") as f:
+        # "r+": a file deleted during the run is an error, not silently created anew;
+        # a file replaced under the run is refused before anything is written to it
+        with output_guard.open_own(self.path, self.identity) as f:
 
             def put(name, values):
                 ds = f[name]
@@ -193,7 +197,7 @@ class RunWriter:
                           str(self.path))
 
     def finish(self, complete: bool, attrs: dict) -> None:
-        with h5py.File(self.path, "r+") as f:
+        with output_guard.open_own(self.path, self.identity) as f:
             for key, value in attrs.items():
                 f.attrs[key] = value if not isinstance(value, (dict, list)) else json.dumps(value)
             f.attrs["complete"] = bool(complete)

@@ -29,6 +29,7 @@ from drillsim.errors import (
 )
 from drillsim.model import Model, build_model
 from drillsim.output import RunWriter, check_writable
+from drillsim.output_guard import WriterLock
 from drillsim.params import build_bundle
 from drillsim.solvers.fixed import Chunk, FixedStepSolver
 from drillsim.stability import choose_step, model_step_limit, step_budget_problem
@@ -168,6 +169,13 @@ def run(loaded, output: Path, overwrite: bool = False,
     math.inf gives the longest chunks, for runs that report no progress. The results do
     not depend on it (time comes from the global step count)."""
     output = Path(output)
+    # one writer per output file for the whole run: a second run is refused (exit 2)
+    with WriterLock(output):
+        return _run_locked(loaded, output, overwrite, progress, duration, chunk_wall_target)
+
+
+def _run_locked(loaded, output: Path, overwrite: bool, progress, duration,
+                chunk_wall_target) -> RunResult:
     try:
         check_writable(output, overwrite)
     except FileExistsError as exc:
