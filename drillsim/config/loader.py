@@ -273,7 +273,7 @@ def read_input_file(path: Path, kind: str, source: str) -> str:
     """The UTF-8 text of a plan or study file; ConfigError (exit code 2) saying what is
     wrong: not found, a folder, not UTF-8, or unreadable. `kind`: "plan", "study"."""
     try:
-        return path.read_text(encoding="utf-8")
+        return _read_bounded(path, kind).decode("utf-8")
     except FileNotFoundError:
         raise ConfigError(f"{kind} file not found: {path.resolve()}", source) from None
     except IsADirectoryError:
@@ -282,6 +282,27 @@ def read_input_file(path: Path, kind: str, source: str) -> str:
         raise ConfigError(f"the {kind} file is not UTF-8 text: {exc}", source) from None
     except OSError as exc:
         raise ConfigError(f"cannot read the {kind} file: {exc}", source) from None
+
+
+MAX_INPUT_BYTES = 8 * 1024 * 1024  # a plan or study file; the largest shipped is 5 kB
+
+
+def _read_bounded(path: Path, kind: str) -> bytes:
+    """The bytes of a regular file of at most MAX_INPUT_BYTES; OSError otherwise (a FIFO
+    would block the read, a device or a huge file would fill the memory)."""
+    import stat
+
+    mode = path.stat().st_mode
+    if stat.S_ISDIR(mode):
+        raise IsADirectoryError(str(path))
+    if not stat.S_ISREG(mode):
+        raise OSError(f"{path} is not a regular file (a device, FIFO or socket)")
+    with open(path, "rb") as handle:
+        data = handle.read(MAX_INPUT_BYTES + 1)
+    if len(data) > MAX_INPUT_BYTES:
+        raise OSError(f"the {kind} file is larger than {MAX_INPUT_BYTES // (1024 * 1024)} MB; "
+                      "a well plan is a few kB (long surveys belong in survey_file)")
+    return data
 
 
 def load_plan(path: Path | str, overrides: Sequence[str] = ()) -> LoadedPlan:

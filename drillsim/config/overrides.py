@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import yaml
 
 from drillsim.config.schemainfo import ROOT, Node
-from drillsim.config.yamlpos import join_path
+from drillsim.config.yamlpos import join_path, safe_load_limited
 from drillsim.errors import ConfigError, Problem
 
 
@@ -92,7 +92,8 @@ _FLOAT = re.compile(r"[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?")
 def parse_value(text: str) -> object:
     """VALUE of PATH=VALUE: YAML (80 -> int, 450 gpm -> str, [1, 2] -> list)."""
     try:
-        value = yaml.safe_load(text)
+        # the plan's input limits (aliases, nesting, integer size): ConfigError beyond
+        value = safe_load_limited(text)
     except yaml.YAMLError:
         return text  # not YAML: keep the text and let validation judge it
     if isinstance(value, str) and _FLOAT.fullmatch(value.strip()):
@@ -242,7 +243,12 @@ def apply_overrides_collect(
                 Problem(path=path_text, message=f"--set {text}: empty key in path '{path_text}'")
             )
             continue
-        value = parse_value(value_text.strip())
+        try:
+            value = parse_value(value_text.strip())
+        except ConfigError as exc:  # beyond the input limits
+            problems.append(Problem(path=path_text, message=f"--set {text[:80]}: "
+                                    f"{exc.problems[0].message}"))
+            continue
         trial = copy.copy(new)  # _resolve_and_set copies what it walks through
         try:
             path, root = _resolve_and_set(trial, parts, value)

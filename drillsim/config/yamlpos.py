@@ -126,6 +126,91 @@ def _walk(
         active.discard(id(node))
 
 
+# --------------------------------------------------------------------------- input limits
+# A hostile document must be refused before it is expanded: aliases repeat a node by
+# reference, so a 400-byte file can name 10**9 values ("billion laughs") that the walk
+# below, pydantic and the model would each expand. The limits are far above any plan
+# (the largest shipped plan has a few hundred values; a survey belongs in survey_file).
+MAX_NODES = 200_000  # values in the document with every alias expanded
+MAX_DEPTH = 64  # nesting of mappings and lists
+MAX_INTEGER_DIGITS = 30  # an integer beyond float range is a typo, not a quantity
+_INT_TAG = "tag:yaml.org,2002:int"
+
+
+def limit_problem(node: Node, line_offset: int = 0) -> Problem | None:
+    """A Problem when the composed document exceeds MAX_NODES (aliases expanded),
+    MAX_DEPTH or MAX_INTEGER_DIGITS, else None. Linear in the number of distinct nodes
+    (each alias target is sized once)."""
+    sizes: dict[int, int] = {}  # expanded size of every node finished
+    open_nodes: set[int] = set()  # nodes whose children are being sized (the ancestors)
+    # an explicit stack, not recursion: the depth is what is being checked
+    stack: list[tuple[Node, int, bool]] = [(node, 1, False)]
+    while stack:
+        current, depth, children_done = stack.pop()
+        key = id(current)
+        if children_done:
+            open_nodes.discard(key)
+            sizes[key] = 1 + sum(sizes.get(id(child), 1) for child in _children(current))
+            if sizes[key] > MAX_NODES:
+                line, column = _mark(current, line_offset)
+                return Problem("", f"the document expands to more than {MAX_NODES:,} values "
+                                   "(aliases repeat what they name); write the values out "
+                                   "or use fewer aliases", line=line, column=column)
+            continue
+        if key in sizes or key in open_nodes:  # sized already, or a recursive alias
+            continue
+        if depth > MAX_DEPTH:
+            line, column = _mark(current, line_offset)
+            return Problem("", f"the document is nested more than {MAX_DEPTH} levels deep",
+                           line=line, column=column)
+        if isinstance(current, ScalarNode):
+            digits = sum(ch.isdigit() for ch in str(current.value))
+            if current.tag == _INT_TAG and digits > MAX_INTEGER_DIGITS:
+                line, column = _mark(current, line_offset)
+                return Problem("", f"an integer of {digits} digits (more than "
+                                   f"{MAX_INTEGER_DIGITS}) is not a usable number",
+                               line=line, column=column)
+            sizes[key] = 1
+            continue
+        open_nodes.add(key)
+        stack.append((current, depth, True))
+        stack.extend((child, depth + 1, False) for child in _children(current))
+    return None
+
+
+def _children(node: Node) -> list[Node]:
+    if isinstance(node, MappingNode):
+        return [n for pair in node.value for n in pair]
+    if isinstance(node, SequenceNode):
+        return list(node.value)
+    return []
+
+
+def _compose_checked(loader: yaml.SafeLoader, source: str | None, line_offset: int):
+    """The composed root node of one document, refused (ConfigError) beyond the limits."""
+    try:
+        node = loader.get_single_node()
+    except RecursionError:  # PyYAML composes recursively: far beyond MAX_DEPTH
+        raise ConfigError([Problem("", f"the document is nested more than {MAX_DEPTH} "
+                                       "levels deep")], source) from None
+    if node is not None:
+        problem = limit_problem(node, line_offset)
+        if problem is not None:
+            raise ConfigError([problem], source)
+    return node
+
+
+def safe_load_limited(text: str, source: str | None = None) -> object:
+    """yaml.safe_load with the input limits (a --set value); ConfigError beyond them,
+    yaml.YAMLError for text that is not YAML."""
+    loader = yaml.SafeLoader(text)
+    try:
+        node = _compose_checked(loader, source, 0)
+        return None if node is None else loader.construct_document(node)
+    finally:
+        loader.dispose()
+
+
 def yaml_error_problem(exc: yaml.YAMLError) -> Problem:
     """A Problem with the line and column of a YAML syntax error."""
     mark = getattr(exc, "problem_mark", None) or getattr(exc, "context_mark", None)
@@ -167,7 +252,7 @@ def parse_yaml(
         raise ConfigError([problem], source) from None
     try:
         try:
-            node = loader.get_single_node()
+            node = _compose_checked(loader, source, line_offset)
             positions = PositionMap()
             duplicates: list[Problem] = []
             if node is None:
