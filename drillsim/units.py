@@ -95,6 +95,27 @@ PLAN_UNITS: dict[str, tuple[str, str]] = {
 _PLAN_SCALE = {"dogleg": 30.0}
 
 
+# kinds counted in turns of an angle (rpm, rad/s) and kinds counted in cycles (Hz). pint
+# holds the radian dimensionless, so it converts 1 Hz = 1/s to 1/(2 pi) rpm; a rotary
+# speed and a frequency are one number of cycles per time: 1 Hz = 1 rev/s = 60 rpm.
+_ANGULAR_KINDS = {"rotary_speed", "angular_speed"}
+_CYCLE_KINDS = {"frequency", "frequency_per_flow"}
+
+
+def _through_cycles(quantity, kind: str, ureg):
+    """`quantity` made convertible to `kind` through cycles: times one revolution when a
+    frequency (no angle in its units) is given for an angular kind, over one revolution
+    when an angular speed is given for a frequency kind."""
+    angular = any(name == "radian" for name, _ in quantity.to_base_units().unit_items())
+    if kind in _ANGULAR_KINDS and not angular:
+        # omega = 2 pi f: one cycle is one revolution
+        return quantity * ureg.revolution
+    if kind in _CYCLE_KINDS and angular:
+        # f = omega / (2 pi)
+        return quantity / ureg.revolution
+    return quantity
+
+
 def _article(kind: str) -> str:
     words = kind.replace("_", " ")
     return ("an " if words[0] in "aeiou" else "a ") + words
@@ -131,6 +152,7 @@ def to_plan_unit(value: object, kind: str) -> float:
                 # a bare number given as a string, e.g. "0.2": read in the plan unit
                 result = float(quantity.to("dimensionless").magnitude)
             else:
+                quantity = _through_cycles(quantity, kind, ureg)
                 result = float(quantity.to(unit).magnitude) * _PLAN_SCALE.get(kind, 1.0)
         except pint.DimensionalityError:
             raise UnitParseError(
