@@ -98,6 +98,9 @@ LAS_MNEMONICS = {
 }
 
 MISSING_TOKENS = {"", "na", "n/a", "nan", "null", "none", "-", "--", "-999.25", "-999.250"}
+# the LAS convention's null, missing in any file however it is written (-999.2500,
+# -9.9925E+02), and in a LAS file whose header declares another NULL
+STANDARD_NULL = -999.25
 
 
 @dataclass(frozen=True)
@@ -337,7 +340,7 @@ def _parse_cell(text: str, path: Path, line: int, header: str, null: float | Non
         raise FieldDataError(
             f"{path} line {line}, column {header!r}: {t!r} is not finite; fix the value or "
             "leave the cell empty")
-    if null is not None and value == null:
+    if value == STANDARD_NULL or (null is not None and value == null):
         return math.nan
     return value
 
@@ -444,6 +447,7 @@ def read_las(path: Path | str, columns: list[ColumnMap] | None = None) -> FieldD
         arr = arr.copy()
         if null is not None:
             arr[arr == null] = np.nan
+        arr[arr == STANDARD_NULL] = np.nan  # the usual null, also under another NULL
         bad = np.isinf(arr)
         if bad.any():
             raise FieldDataError(

@@ -374,6 +374,7 @@ class Fitter:
                 f"{obs.n} observation(s) cannot determine {len(self.names)} parameters "
                 f"({', '.join(self.names)}); give more rows or hold parameters (--mu-cased "
                 "same, --block-weight VALUE, --bit-torque-coefficient VALUE)")
+        self._refuse_dead_hookload()
         sigma = self.initial_sigma()
         x = self.start()
         nfev = 0
@@ -391,7 +392,9 @@ class Fitter:
         nfev += int(res.nfev)
         x = res.x
         sv = self._sigma_vector(sigma)
+        self._refuse_singular_design(x, sv)
         cov = self.covariance(x, sv)
+        cov = self._flag_saturated(cov)
         v = self.unpack(x)
         pred = model.predict(*self._args(v))
         r = obs.value - pred
@@ -401,8 +404,66 @@ class Fitter:
             if n.startswith("mu") and (x[j] <= lo[j] + 1e-9 or x[j] >= hi[j] - 1e-9):
                 self.warnings.append(f"{n} = {x[j]:.3g} is at its bound [{lo[j]:g}, {hi[j]:g}]; "
                                      "the data do not support a friction factor there")
+        if "block_weight" in self.names and v["block_weight"] < 0:
+            self.warnings.append(
+                f"block_weight = {v['block_weight'] / 1e3:.1f} kN is negative, which no rig "
+                "has: the hookload data are probably mis-scaled, zeroed or not hookloads; "
+                "check the columns' units or hold it with --block-weight VALUE")
         return self._result(x, v, cov, sigma, r, pred, converged, str(res.message), nfev,
                             float(res.cost), t0)
+
+    # under-determined fits ------------------------------------------------
+    # the design is singular when its smallest singular value is below this fraction of
+    # the largest (columns scaled to unit norm first: parameters in N and in 1 compare)
+    SINGULAR_RATIO = 1e-9
+
+    def _refuse_dead_hookload(self) -> None:
+        """FieldDataError when a hookload channel is zero or negative at every row: a dead
+        or zeroed logger channel, from which the fit would make a negative block weight."""
+        obs = self.model.obs
+        for c in obs.channels():
+            values = obs.value[obs.channel == c]
+            if c in HOOKLOAD_CHANNELS and values.size and np.all(values <= 0.0):
+                raise FieldDataError(
+                    f"the {c} channel is zero or negative at all {values.size} rows: a "
+                    "hookload always carries the string and the block; the channel is "
+                    "dead, zeroed or not a hookload (drop it with --channels)")
+
+    def _refuse_singular_design(self, p, sigma_vec) -> None:
+        """FieldDataError when the data cannot tell the fitted parameters apart (the
+        Jacobian's columns are linearly dependent), naming the entangled ones."""
+        J = self.jacobian(p, sigma_vec)
+        norms = np.linalg.norm(J, axis=0)
+        if not np.all(np.isfinite(J)):
+            return
+        scaled = J / np.where(norms > 0, norms, 1.0)
+        _, singular, vt = np.linalg.svd(scaled, full_matrices=False)
+        if singular.size and singular[-1] > self.SINGULAR_RATIO * max(singular[0], 1e-300) \
+                and np.all(norms > 0):
+            return
+        weights = np.abs(vt[-1])
+        entangled = [self.names[j] for j in np.argsort(weights)[::-1] if weights[j] > 0.1]
+        raise FieldDataError(
+            "these data cannot determine the fitted parameters apart (a singular design): "
+            f"{', '.join(entangled or self.names)} change the prediction in the same way; "
+            "hold one of them (--mu-cased same, --block-weight VALUE, --torque-offset VALUE, "
+            "--bit-torque-coefficient VALUE) or add data at other depths or loads")
+
+    def _flag_saturated(self, cov: np.ndarray) -> np.ndarray:
+        """With fewer spare observations than parameters (one or two rows of data) the fit
+        passes through the points and its standard errors mean nothing (1e-17 for one
+        row): they become NaN (null in --json), with a warning."""
+        obs = self.model.obs
+        k = len(self.names)
+        spare = obs.n - k
+        if spare >= k:
+            return cov
+        rows = len(set(zip(obs.depth.tolist(), obs.line.tolist())))
+        self.warnings.append(
+            f"{obs.n} observation(s) from {rows} row(s) for {k} parameters leave "
+            f"{spare} to spare: the fit passes through the data, so its standard errors "
+            "are not determined (reported as null); give more rows or hold parameters")
+        return np.full_like(cov, np.nan)
 
     def _hold_unidentifiable(self) -> None:
         """Hold a friction factor the observations cannot resolve (e.g. casing only in
