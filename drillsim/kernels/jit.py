@@ -21,9 +21,50 @@ comparison with the previous kernels finds the first differing state when it fai
 few energy accumulators; the golden files were written from cached kernels.)
 """
 
+import warnings
+
 from numba import njit
 
 FASTMATH = {"nsz", "arcp", "contract", "afn", "reassoc"}
+
+
+class KernelCacheWarning(UserWarning):
+    """A damaged file of the on-disk kernel cache was found, cleared and rebuilt."""
+
+
+_DAMAGE_REPORTED: list[str] = []  # the first damaged kernel of this process
+
+
+def _guard_cache(dispatcher):
+    """Make a damaged cache entry of `dispatcher` (a truncated or overwritten .nbi/.nbc
+    file: pickle, EOF or decoding errors) a warning and a recompile, never an error of
+    the caller: numba would raise it from the first call, where drillsim would report it
+    as a problem of the plan. The entry is cleared (numba's own flush writes an empty
+    index) and the compiled kernel saved anew."""
+    cache = getattr(dispatcher, "_cache", None)  # numba's per-function cache (private)
+    original = getattr(cache, "load_overload", None)
+    if original is None:
+        return dispatcher
+
+    def load_overload(sig, target_context):
+        try:
+            return original(sig, target_context)
+        except Exception as exc:  # noqa: BLE001 - any damage means: rebuild
+            if not _DAMAGE_REPORTED:  # once per process: one damaged folder, one word
+                _DAMAGE_REPORTED.append(dispatcher.__name__)
+                folder = getattr(cache, "_cache_path", "?")
+                warnings.warn(KernelCacheWarning(
+                    f"drillsim: the compiled-kernel cache is damaged ({dispatcher.__name__}: "
+                    f"{type(exc).__name__}: {exc}); the damaged entries are cleared and the "
+                    f"kernels compiled again (cache folder {folder})"), stacklevel=2)
+            try:
+                cache.flush()
+            except Exception:  # noqa: BLE001 - an unwritable cache: compile uncached
+                pass
+            return None
+
+    cache.load_overload = load_overload
+    return dispatcher
 
 
 def kernel(fn=None, *, inline: bool = False, nogil: bool = False):
@@ -34,8 +75,8 @@ def kernel(fn=None, *, inline: bool = False, nogil: bool = False):
     SIGINT/SIGTERM and raise the loop's stop flag (drillsim.solvers.fixed)."""
     if fn is None:
         return lambda f: kernel(f, inline=inline, nogil=nogil)
-    return njit(cache=True, fastmath=FASTMATH, inline="always" if inline else "never",
-                nogil=nogil)(fn)
+    return _guard_cache(njit(cache=True, fastmath=FASTMATH,
+                             inline="always" if inline else "never", nogil=nogil)(fn))
 
 
 def exact_kernel(fn):
@@ -47,4 +88,4 @@ def exact_kernel(fn):
     by a few ulp only, but least squares carries that into the fitted values (about
     1e-11 relative), so the fit would no longer repeat its earlier results to the bit.
     """
-    return njit(cache=True)(fn)
+    return _guard_cache(njit(cache=True)(fn))
