@@ -225,18 +225,35 @@ def summary(run_file: Path | str, start: float | None = None) -> dict:
     """Key metrics of a run file over [start, end] (default: the second half), SI units
     (PRODUCT.md "Summary metrics"). RunFileError (exit code 2) for a file that is not a
     drillsim run."""
-    from drillsim.summary import summarize
+    from drillsim.summary import RunFileError, summarize
 
-    return summarize(run_file, start)
+    try:
+        return summarize(run_file, start)
+    except (OSError, RuntimeError, KeyError, ValueError, TypeError) as exc:
+        # h5py's and json's errors of a damaged file (bit flips, a cut-off copy)
+        raise RunFileError(f"{run_file} cannot be read as a drillsim run (damaged?): "
+                           f"{type(exc).__name__}: {exc}") from None
 
 
-def plot(run_file: Path | str, output: Path | str | None = None) -> Path:
+def plot(run_file: Path | str, output: Path | str | None = None, *,
+         overwrite: bool = True) -> Path:
     """The standard figure of a run (PRODUCT.md `drillsim plot`), by default RUN.png next
-    to the run file; returns the path written."""
+    to the run file; returns the path written (a name without an extension gets .png).
+    OutputError (exit 2) for a figure that cannot be written, or that exists when
+    `overwrite` is False; RunFileError (exit 2) for a run file that cannot be read."""
+    from drillsim.output_guard import figure_target
     from drillsim.plot import plot_run
+    from drillsim.summary import RunFileError
 
     run_file = Path(run_file)
-    return plot_run(run_file, output if output is not None else run_file.with_suffix(".png"))
+    target = figure_target(output if output is not None else run_file.with_suffix(".png"),
+                           overwrite)
+    try:
+        return plot_run(run_file, target)
+    except (OSError, RuntimeError, KeyError, ValueError, TypeError) as exc:
+        # h5py's errors of a damaged file (the figure's own write is an OutputError)
+        raise RunFileError(f"{run_file} cannot be read as a drillsim run (damaged?): "
+                           f"{type(exc).__name__}: {exc}") from None
 
 
 def _check_plot_folder(figure: Path | str | None) -> None:
@@ -406,6 +423,11 @@ def tune_friction(plan: PlanLike, field_file: Path | str,
         trajectory = trajectory_from_config(loaded.plan.trajectory, loaded.base_dir)
     except ValueError as exc:
         raise ConfigError([Problem("trajectory", str(exc))], str(loaded.path)) from None
+    if segment_length is not None:  # too fine a segmentation: refused before the fit
+        try:
+            build_bundle(loaded.plan, trajectory, segment_length=segment_length)
+        except ValueError as exc:
+            raise FieldDataError(f"--segment-length {segment_length:g}: {exc}") from None
     data = read_field_data(field_file, list(columns or []))
     outcome = tuning.tune(
         loaded.plan, trajectory, data, options,

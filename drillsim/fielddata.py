@@ -29,7 +29,7 @@ from pathlib import Path
 import numpy as np
 
 from drillsim.errors import FieldDataError
-from drillsim.fieldfile import TableFileError, column, read_table, split_unit_suffix
+from drillsim.fieldfile import TableFileError, _check_regular, column, read_table, split_unit_suffix
 
 # canonical name -> quantity kind
 CANONICAL: dict[str, str] = {
@@ -397,7 +397,13 @@ def read_las(path: Path | str, columns: list[ColumnMap] | None = None) -> FieldD
     the unit comes from the curve's unit field or the suffix."""
     p = Path(path)
     if not p.is_file():
+        if p.exists():
+            raise FieldDataError(f"{p} is not a regular file (a folder, device or FIFO)")
         raise FieldDataError(f"field data file not found: {p}")
+    try:
+        _check_regular(p)
+    except OSError as exc:
+        raise FieldDataError(str(exc)) from None
     try:
         import lasio
     except ImportError:  # pragma: no cover - a declared dependency

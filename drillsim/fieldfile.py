@@ -74,10 +74,34 @@ class Table:
         return self.header_line == 0
 
 
+MAX_TABLE_BYTES = 256 * 1024 * 1024  # a 1e6-row field log is about 60 MB
+
+
+def _check_regular(p: Path) -> None:
+    """OSError unless `p` is a regular file of at most MAX_TABLE_BYTES: a FIFO would
+    block the read until a writer comes, a device (/dev/zero) or a sparse file of
+    gigabytes would be read into memory. A missing file or a folder pass through (the
+    read says so)."""
+    import stat
+
+    try:
+        st = p.stat()
+    except OSError:
+        return
+    if stat.S_ISDIR(st.st_mode):
+        return
+    if not stat.S_ISREG(st.st_mode):
+        raise OSError(f"{p} is not a regular file (a device, FIFO or socket)")
+    if st.st_size > MAX_TABLE_BYTES:
+        raise OSError(f"{p} is {st.st_size / 1e6:.0f} MB, more than the "
+                      f"{MAX_TABLE_BYTES // (1024 * 1024)} MB a table file may be")
+
+
 def read_text(path: Path | str) -> str:
     """The file as text (UTF-8, a byte-order mark dropped); TableFileError otherwise."""
     p = Path(path)
     try:
+        _check_regular(p)
         return p.read_text(encoding="utf-8-sig")
     except FileNotFoundError as exc:
         raise TableFileError(p, "missing", exc) from None

@@ -205,3 +205,29 @@ def _read_holder(fd: int) -> str:
                 f"started {info.get('started', '?')}")
     except (OSError, ValueError):
         return "its pid is unknown"
+
+
+# --------------------------------------------------------------------------- figures
+def figure_target(output: Path, overwrite: bool) -> Path:
+    """The file a figure will really be written to, checked before any work: a name
+    without an extension gets '.png' (as matplotlib would add it, so the message names
+    the file written); an extension matplotlib cannot write, a missing folder, a file
+    that exists (unless `overwrite`) or one that is not a regular file is an
+    OutputError (exit 2)."""
+    from matplotlib.backend_bases import FigureCanvasBase
+
+    output = Path(output)
+    if not output.suffix:
+        output = output.with_name(output.name + ".png")
+    supported = FigureCanvasBase.get_supported_filetypes()
+    if output.suffix[1:].lower() not in supported:
+        raise OutputError(f"{output}: matplotlib cannot write '{output.suffix}' figures; use "
+                          "one of " + ", ".join("." + k for k in sorted(supported)))
+    folder = output.parent if str(output.parent) else Path(".")
+    if not folder.is_dir():
+        raise OutputError(f"{output}: folder {folder} does not exist")
+    if os.path.lexists(output):
+        check_replaceable(output)
+        if not overwrite:
+            raise OutputError(f"{output} exists; use --overwrite to replace it")
+    return output

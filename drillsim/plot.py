@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from drillsim.errors import OutputError
 from drillsim.summary import RunFileError, open_run
 from drillsim.units import RAD_S_TO_RPM
 
@@ -60,6 +61,10 @@ def plot_run(path: Path | str, output: Path | str) -> Path:
     ax.grid(alpha=0.3)
     fig.suptitle(f"{name}" + ("" if complete else "  (incomplete run)"))
     output = Path(output)
-    fig.savefig(output, dpi=110)
-    plt.close(fig)
+    try:
+        fig.savefig(output, dpi=110)
+    except OSError as exc:  # a read-only folder, a full disk
+        raise OutputError(f"cannot write {output}: {exc.strerror or exc}") from None
+    finally:
+        plt.close(fig)
     return output

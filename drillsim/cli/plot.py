@@ -15,6 +15,7 @@ COMMAND_NAME = "plot"
 def plot(
     run_file: Path = typer.Argument(..., help="HDF5 file written by drillsim run."),
     output: Optional[Path] = typer.Option(None, "-o", "--output", help="Figure file (default: RUN.png)."),
+    overwrite: bool = typer.Option(False, "--overwrite", help="Replace an existing figure file."),
 ):
     """The standard figure of a run: bit and surface histories, along-string profiles.
 
@@ -26,7 +27,7 @@ def plot(
     with exit_codes():
         from drillsim import api
 
-        out = api.plot(run_file, output)
+        out = api.plot(run_file, output, overwrite=overwrite)
     err(f"wrote {out}")
 
 
