@@ -104,6 +104,9 @@ def validate(plan: PlanLike, overrides: Sequence[str] | None = None) -> dict:
     _refuse_absurd_step(loaded, model, limit)
     static = soft_string_torque_drag(normal_force_bundle(plan, bundle),
                                      block_weight=plan.rig.block_weight)
+    from drillsim.plausibility import warn_absurd
+
+    absurd = warn_absurd(bundle, float(static.rotating_hookload))
     return {
         "name": plan.name,
         "hole_depth_md": depth,
@@ -122,6 +125,7 @@ def validate(plan: PlanLike, overrides: Sequence[str] | None = None) -> dict:
         "stable_time_step": limit.stable_time_step,
         "default_time_step": limit.default_dt,
         **resolved_variants(plan),
+        "warnings": absurd,  # physically absurd but valid inputs (drillsim.plausibility)
     }
 
 

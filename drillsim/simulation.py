@@ -31,6 +31,7 @@ from drillsim.model import Model, build_model
 from drillsim.output import RunWriter, check_writable
 from drillsim.output_guard import WriterLock
 from drillsim.params import build_bundle
+from drillsim.plausibility import warn_absurd
 from drillsim.solvers.fixed import Chunk, FixedStepSolver
 from drillsim.stability import choose_step, model_step_limit, step_budget_problem
 from drillsim.trajectory import trajectory_from_config
@@ -201,6 +202,7 @@ def _run(loaded, output: Path, progress, duration, stop: _StopSignals,
         model = prepare(loaded)
     except ValueError as exc:  # as drillsim.api: a plan the builders reject
         raise ConfigError([Problem("", str(exc))], str(loaded.path)) from None
+    warn_absurd(model.bundle)  # mud denser than steel: warned, not refused
     stop.check()
     try:
         solver, limit = make_solver(model)

@@ -48,6 +48,26 @@ def _version_callback(value: bool):
 def main(version: bool = typer.Option(False, "--version", callback=_version_callback,
                                       is_eager=True, help="Print the version and exit.")):
     """drillsim command line."""
+    show_own_warnings_plainly()
+
+
+def show_own_warnings_plainly() -> None:
+    """drillsim's own warnings (a damaged kernel cache, a physically absurd input) on
+    stderr as their one-line message, without Python's file:line and source line."""
+    import warnings
+
+    if getattr(warnings.showwarning, "_drillsim", False):
+        return
+    previous = warnings.showwarning
+
+    def show(message, category, filename, lineno, file=None, line=None):
+        if str(message).startswith("drillsim: "):
+            err(f"warning: {str(message).removeprefix('drillsim: ')}")
+        else:
+            previous(message, category, filename, lineno, file, line)
+
+    show._drillsim = True
+    warnings.showwarning = show
 
 
 def add_command(target: typer.Typer, name: str, callback: Callable) -> None:

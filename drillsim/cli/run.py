@@ -63,10 +63,17 @@ def run(
         print_json(report.as_dict())
     elif not quiet:
         err(f"wrote {result.path} ({result.simulated_time:.2f} s simulated in "
-            f"{result.wall_time:.2f} s wall, {result.realtime_factor:.0f}x real time, "
+            f"{result.wall_time:.2f} s wall, {_factor_text(result.realtime_factor)} real time, "
             f"{result.n_nodes} nodes, "
             + (f"dt {result.dt * 1e3:.3f} ms)" if result.dt else "LSODA)"))
         typer.echo(summary_text(report.as_dict()))
+
+
+def _factor_text(factor: float) -> str:
+    """'140x', '2.5x', '0.0031x': three digits where the factor is small, never '0x'."""
+    if factor >= 100:
+        return f"{factor:.0f}x"
+    return f"{factor:.3g}x"
 
 
 def register(app: typer.Typer) -> None:

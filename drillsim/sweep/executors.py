@@ -165,7 +165,30 @@ def _interrupt_pool(executor, futures, rows, done) -> None:
         _terminate_workers(executor)
 
 
+_SCHEMES = ("tcp", "tls", "ws", "wss", "ucx", "inproc")
+
+
+def check_address(address: str) -> None:
+    """SchedulerError for a --scheduler address that cannot name a scheduler, before
+    Dask tries it (a malformed one hangs for its timeout and ends in a traceback of
+    Dask's threads): [SCHEME://]HOST:PORT with a port 1-65535."""
+    import re
+
+    if address.strip().lower().startswith("inproc://"):  # in-process: host/pid/count
+        return
+    match = re.fullmatch(r"(?:([A-Za-z][A-Za-z0-9+.-]*)://)?(\[[0-9A-Fa-f:.]+\]|[^\s:/\[\]]+)"
+                         r":([0-9]{1,5})/?", address.strip())
+    scheme = match.group(1) if match else None
+    if match is None or (scheme is not None and scheme.lower() not in _SCHEMES) \
+            or not 0 < int(match.group(3)) < 65536:
+        raise SchedulerError(
+            f"--scheduler {address!r} is not a scheduler address; expected "
+            "[SCHEME://]HOST:PORT with SCHEME one of " + ", ".join(_SCHEMES)
+            + " and PORT 1-65535, e.g. tcp://10.0.0.5:8786")
+
+
 def connect(address: str, timeout: float):
+    check_address(address)
     try:
         from dask.distributed import Client
     except ImportError:
