@@ -133,56 +133,62 @@ def _walk(
 # (the largest shipped plan has a few hundred values; a survey belongs in survey_file).
 MAX_NODES = 200_000  # values in the document with every alias expanded
 MAX_DEPTH = 64  # nesting of mappings and lists
-MAX_INTEGER_DIGITS = 30  # an integer beyond float range is a typo, not a quantity
+MAX_INTEGER_DIGITS = 308  # more cannot become a float (1.8e308): a typo, not a quantity
 _INT_TAG = "tag:yaml.org,2002:int"
 
 
 def limit_problem(node: Node, line_offset: int = 0) -> Problem | None:
     """A Problem when the composed document exceeds MAX_NODES (aliases expanded),
-    MAX_DEPTH or MAX_INTEGER_DIGITS, else None. Linear in the number of distinct nodes
-    (each alias target is sized once)."""
+    MAX_DEPTH or MAX_INTEGER_DIGITS, else None; its path is where the limit was met.
+    Linear in the number of distinct nodes (each alias target is sized once)."""
+
+    def problem(at: Node, path: tuple[str, ...], message: str) -> Problem:
+        line, column = _mark(at, line_offset)
+        return Problem(join_path(path), message, line=line, column=column)
+
     sizes: dict[int, int] = {}  # expanded size of every node finished
     open_nodes: set[int] = set()  # nodes whose children are being sized (the ancestors)
     # an explicit stack, not recursion: the depth is what is being checked
-    stack: list[tuple[Node, int, bool]] = [(node, 1, False)]
+    stack: list[tuple[Node, int, bool, tuple[str, ...]]] = [(node, 1, False, ())]
     while stack:
-        current, depth, children_done = stack.pop()
+        current, depth, children_done, path = stack.pop()
         key = id(current)
         if children_done:
             open_nodes.discard(key)
-            sizes[key] = 1 + sum(sizes.get(id(child), 1) for child in _children(current))
+            sizes[key] = 1 + sum(sizes.get(id(child), 1) for child, _ in _children(current))
             if sizes[key] > MAX_NODES:
-                line, column = _mark(current, line_offset)
-                return Problem("", f"the document expands to more than {MAX_NODES:,} values "
-                                   "(aliases repeat what they name); write the values out "
-                                   "or use fewer aliases", line=line, column=column)
+                return problem(current, path, f"the document expands to more than "
+                               f"{MAX_NODES:,} values here (aliases repeat what they name); "
+                               "write the values out or use fewer aliases")
             continue
         if key in sizes or key in open_nodes:  # sized already, or a recursive alias
             continue
         if depth > MAX_DEPTH:
-            line, column = _mark(current, line_offset)
-            return Problem("", f"the document is nested more than {MAX_DEPTH} levels deep",
-                           line=line, column=column)
+            return problem(current, path, f"nested more than {MAX_DEPTH} levels deep")
         if isinstance(current, ScalarNode):
             digits = sum(ch.isdigit() for ch in str(current.value))
             if current.tag == _INT_TAG and digits > MAX_INTEGER_DIGITS:
-                line, column = _mark(current, line_offset)
-                return Problem("", f"an integer of {digits} digits (more than "
-                                   f"{MAX_INTEGER_DIGITS}) is not a usable number",
-                               line=line, column=column)
+                return problem(current, path, f"an integer of {digits} digits (more than "
+                               f"{MAX_INTEGER_DIGITS}) is beyond any number")
             sizes[key] = 1
             continue
         open_nodes.add(key)
-        stack.append((current, depth, True))
-        stack.extend((child, depth + 1, False) for child in _children(current))
+        stack.append((current, depth, True, path))
+        stack.extend((child, depth + 1, False, path + step)
+                     for child, step in _children(current))
     return None
 
 
-def _children(node: Node) -> list[Node]:
+def _children(node: Node) -> list[tuple[Node, tuple[str, ...]]]:
+    """(child, the path step to it) of a mapping (keys and values) or a sequence."""
     if isinstance(node, MappingNode):
-        return [n for pair in node.value for n in pair]
+        out: list[tuple[Node, tuple[str, ...]]] = []
+        for key_node, value_node in node.value:
+            name = str(key_node.value) if isinstance(key_node, ScalarNode) else "?"
+            out += [(key_node, (name,)), (value_node, (name,))]
+        return out
     if isinstance(node, SequenceNode):
-        return list(node.value)
+        return [(item, (str(i),)) for i, item in enumerate(node.value)]
     return []
 
 
@@ -191,8 +197,8 @@ def _compose_checked(loader: yaml.SafeLoader, source: str | None, line_offset: i
     try:
         node = loader.get_single_node()
     except RecursionError:  # PyYAML composes recursively: far beyond MAX_DEPTH
-        raise ConfigError([Problem("", f"the document is nested more than {MAX_DEPTH} "
-                                       "levels deep")], source) from None
+        raise ConfigError([Problem("", f"YAML syntax error: the document is nested more "
+                                       f"than {MAX_DEPTH} levels deep")], source) from None
     if node is not None:
         problem = limit_problem(node, line_offset)
         if problem is not None:
