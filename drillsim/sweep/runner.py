@@ -152,13 +152,13 @@ def execute_study(study: Study, workers: int | None = None, scheduler: str | Non
     _check_output(study.output)
     total = len(jobs)
     rows = {job.index: CaseRow(job.case, job.path) for job in jobs}
-    count = 0
+    reported: set[int] = set()  # rows already counted: an interrupted pool reports a
+    # finished case again, which made the progress read "[10/6]"
 
     def done(row: CaseRow) -> None:
-        nonlocal count
-        count += 1
+        reported.add(id(row))
         if progress is not None:
-            progress(count, total, row)
+            progress(len(reported), total, row)
 
     interrupted = False
     with Lock(study.output):
@@ -190,8 +190,15 @@ def execute_study(study: Study, workers: int | None = None, scheduler: str | Non
         # a case stopped by a signal that reached the workers only counts too
         interrupted = interrupted or any(r.status == STATUS_INTERRUPTED for r in ordered)
         if interrupted:
-            for row in ordered:
-                if row.status == STATUS_INTERRUPTED and row.error == "not run":
+            for job, row in zip(jobs, ordered):
+                if row.status == STATUS_OK:
+                    continue
+                # a case that finished while the pool was stopped (its result lost with
+                # the worker) is finished on disk: reported as such, not "not run"
+                metrics = finished_metrics(job.path, job.digest)
+                if metrics is not None:
+                    row.status, row.error, row.metrics = STATUS_OK, "", metrics
+                elif row.status == STATUS_INTERRUPTED and row.error == "not run":
                     row.error = "not run: the sweep was interrupted"
         csv_path, parquet_path = write_summary(study, ordered)
     return StudyReport(csv_path, parquet_path, ordered, interrupted)
