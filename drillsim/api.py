@@ -28,7 +28,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from drillsim.config.loader import LoadedPlan, load_plan, load_plan_text
-from drillsim.errors import ConfigError, FieldDataError, OutputError, Problem
+from drillsim.errors import ConfigError, DrillsimError, FieldDataError, OutputError, Problem
 from drillsim.model import resolved_variants
 from drillsim.modes import axial_frequencies, torsional_frequencies
 from drillsim.params import build_bundle, hole_depth, normal_force_bundle
@@ -103,11 +103,15 @@ def validate(plan: PlanLike, overrides: Sequence[str] | None = None) -> dict:
         torsional = torsional_frequencies(bundle, 5).tolist()
     except ValueError as exc:  # a string whose modes cannot be computed (as at `run`)
         raise ConfigError([Problem("string", str(exc))], str(loaded.path)) from None
+    _refuse_absurd_step(loaded, model, limit)
     static = soft_string_torque_drag(normal_force_bundle(plan, bundle),
                                      block_weight=plan.rig.block_weight)
     buckling = buckling_for_operation(normal_force_bundle(plan, bundle),
                                       plan.operation.mode, plan.operation.wob_setpoint,
                                       plan.rig.block_weight, plan.simulation.buckling)
+    from drillsim.plausibility import warn_absurd
+
+    absurd = warn_absurd(bundle, float(static.rotating_hookload))
     return {
         "name": plan.name,
         "hole_depth_md": depth,
@@ -128,6 +132,7 @@ def validate(plan: PlanLike, overrides: Sequence[str] | None = None) -> dict:
         **_step_of_run(plan, model, limit),
         "buckling": buckling,
         **resolved_variants(plan),
+        "warnings": absurd,  # physically absurd but valid inputs (drillsim.plausibility)
     }
 
 
@@ -145,6 +150,24 @@ def _step_of_run(plan, model, limit) -> dict:
     agitator_hz = float(model.SP[L.SP_AG_FREQ]) if model.agitator_node >= 0 else 0.0
     return {**step_of_run(integ.dt, limit, interval, force=integ.force,
                           agitator_frequency=agitator_hz), "output_interval": interval}
+
+
+def _refuse_absurd_step(loaded: LoadedPlan, model, limit) -> None:
+    """ConfigError (as at `run`) when the fixed-step integrator would need a step count
+    no run can take (drillsim.stability.step_budget_problem)."""
+    from drillsim import layout as L
+    from drillsim.stability import choose_step, step_budget_problem
+
+    plan = loaded.plan
+    integ = plan.simulation.integrator
+    if integ.method != "fixed":
+        return
+    agitator_hz = float(model.SP[L.SP_AG_FREQ]) if model.agitator_node >= 0 else 0.0
+    dt, every = choose_step(integ.dt, limit, plan.simulation.output.interval, force=True,
+                            agitator_frequency=agitator_hz)
+    refused = step_budget_problem(plan, model.bundle, limit, dt, every, agitator_hz)
+    if refused is not None:
+        raise loaded.annotate(ConfigError([Problem(*refused)]))
 
 
 def torque_drag(plan: PlanLike, overrides: Sequence[str] | None = None, *,
@@ -252,10 +275,18 @@ def summary(run_file: Path | str, start: float | str | None = None,
     """Key metrics of a run file over [start, end] (default: the second half), SI units
     (PRODUCT.md "Summary metrics"), with the metrics of the run's mode and a `units` map
     of every key; `start`/`end` in s or with units ('30 s'). RunFileError (exit code 2)
-    for a file that is not a drillsim run, ConfigError (2) for a bad window."""
-    from drillsim.summary import summarize
+    for a file that is not a drillsim run or is damaged, ConfigError (2) for a bad
+    window."""
+    from drillsim.summary import RunFileError, summarize
 
-    return summarize(run_file, start, end)
+    try:
+        return summarize(run_file, start, end)
+    except DrillsimError:
+        raise
+    except (OSError, RuntimeError, KeyError, ValueError, TypeError) as exc:
+        # h5py's and json's errors of a damaged file (bit flips, a cut-off copy)
+        raise RunFileError(f"{run_file} cannot be read as a drillsim run (damaged?): "
+                           f"{type(exc).__name__}: {exc}") from None
 
 
 def summary_text(summary_dict: dict) -> str:
@@ -267,17 +298,30 @@ def summary_text(summary_dict: dict) -> str:
 
 
 def plot(run_file: Path | str, output: Path | str | None = None, *,
-         start: float | str | None = None, end: float | str | None = None) -> Path:
+         start: float | str | None = None, end: float | str | None = None,
+         overwrite: bool = True) -> Path:
     """The standard figure of a run (PRODUCT.md `drillsim plot`), by default RUN.png next
     to the run file, over [start, end] (s, or strings with units, '30 s', '1 min';
-    default the whole run); returns the path written."""
+    default the whole run); returns the path written (a name without an extension gets
+    .png). OutputError (exit 2) for a figure that cannot be written, or that exists when
+    `overwrite` is False; RunFileError (exit 2) for a run file that cannot be read."""
+    from drillsim.output_guard import figure_target
     from drillsim.plot import plot_run
+    from drillsim.summary import RunFileError
 
     window = [_time_option(value, option) for value, option in
               ((start, "--from"), (end, "--to"))]
     run_file = Path(run_file)
-    return plot_run(run_file, output if output is not None else run_file.with_suffix(".png"),
-                    *window)
+    target = figure_target(output if output is not None else run_file.with_suffix(".png"),
+                           overwrite)
+    try:
+        return plot_run(run_file, target, *window)
+    except DrillsimError:
+        raise
+    except (OSError, RuntimeError, KeyError, ValueError, TypeError) as exc:
+        # h5py's errors of a damaged file (the figure's own write is an OutputError)
+        raise RunFileError(f"{run_file} cannot be read as a drillsim run (damaged?): "
+                           f"{type(exc).__name__}: {exc}") from None
 
 
 def _time_option(value: float | str | None, option: str) -> float | None:
@@ -491,6 +535,11 @@ def tune_friction(plan: PlanLike, field_file: Path | str,
         trajectory = trajectory_from_config(loaded.plan.trajectory, loaded.base_dir)
     except ValueError as exc:
         raise ConfigError([Problem("trajectory", str(exc))], str(loaded.path)) from None
+    if segment_length is not None:  # too fine a segmentation: refused before the fit
+        try:
+            build_bundle(loaded.plan, trajectory, segment_length=segment_length)
+        except ValueError as exc:
+            raise FieldDataError(f"--segment-length {segment_length:g}: {exc}") from None
     data = read_field_data(field_file, list(columns or []))
     if tuning.is_time_log(data):  # a rig time log: the trips in it (tuning.trips_workflow)
         unused = [name for name, value, default in (

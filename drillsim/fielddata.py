@@ -29,7 +29,7 @@ from pathlib import Path
 import numpy as np
 
 from drillsim.errors import FieldDataError
-from drillsim.fieldfile import TableFileError, column, read_table, split_unit_suffix
+from drillsim.fieldfile import TableFileError, _check_regular, column, read_table, split_unit_suffix
 
 # canonical name -> quantity kind
 CANONICAL: dict[str, str] = {
@@ -117,6 +117,9 @@ LAS_MNEMONICS = {
 }
 
 MISSING_TOKENS = {"", "na", "n/a", "nan", "null", "none", "-", "--", "-999.25", "-999.250"}
+# the LAS convention's null, missing in any file however it is written (-999.2500,
+# -9.9925E+02), and in a LAS file whose header declares another NULL
+STANDARD_NULL = -999.25
 
 
 @dataclass(frozen=True)
@@ -371,7 +374,7 @@ def _parse_cell(text: str, path: Path, line: int, header: str, null: float | Non
         raise FieldDataError(
             f"{path} line {line}, column {header!r}: {t!r} is not finite; fix the value or "
             "leave the cell empty")
-    if null is not None and value == null:
+    if value == STANDARD_NULL or (null is not None and value == null):
         return math.nan
     return value
 
@@ -453,7 +456,13 @@ def read_las(path: Path | str, columns: list[ColumnMap] | None = None) -> FieldD
     the unit comes from the curve's unit field or the suffix."""
     p = Path(path)
     if not p.is_file():
+        if p.exists():
+            raise FieldDataError(f"{p} is not a regular file (a folder, device or FIFO)")
         raise FieldDataError(f"field data file not found: {p}")
+    try:
+        _check_regular(p)
+    except OSError as exc:
+        raise FieldDataError(str(exc)) from None
     try:
         import lasio
     except ImportError:  # pragma: no cover - a declared dependency
@@ -503,6 +512,7 @@ def read_las(path: Path | str, columns: list[ColumnMap] | None = None) -> FieldD
         arr = arr.copy()
         if null is not None:
             arr[arr == null] = np.nan
+        arr[arr == STANDARD_NULL] = np.nan  # the usual null, also under another NULL
         bad = np.isinf(arr)
         if bad.any():
             raise FieldDataError(

@@ -48,6 +48,7 @@ import numpy as np
 
 from drillsim import __version__
 from drillsim import layout as L
+from drillsim import output_guard
 
 # (group/name, layout channel, units, description), all from the declaration in
 # drillsim.layout.tables: bit/ and surface/ always, motor/ and agitator/ when present
@@ -86,13 +87,12 @@ def check_writable(path: Path, overwrite: bool) -> None:
     """Raise OSError/FileExistsError before the run if `path` cannot be written."""
     if path.exists() and not overwrite:
         raise FileExistsError(f"{path} exists; use --overwrite to replace it")
+    output_guard.check_replaceable(path)  # a device, FIFO, folder or symlink: never
     folder = path.parent if str(path.parent) else Path(".")
     if not folder.exists():
         raise FileNotFoundError(f"output folder {folder} does not exist")
-    probe = folder / f".{path.name}.probe"
-    with open(probe, "wb") as fh:
-        fh.write(b"x")
-    probe.unlink()
+    # created with O_EXCL | O_NOFOLLOW under a random name: a planted symlink is not used
+    output_guard.probe_writable(folder, path.name)
 
 
 def block_rows(every: int, n_nodes: int) -> tuple[int, int]:
@@ -121,6 +121,7 @@ class RunWriter:
     # (output samples appended when it was taken, the solver state then) of the last
     # append, written to /state when the file's samples reach it
     pending_state: tuple | None = None
+    identity: tuple[int, int] | None = None  # (device, inode) of the file it created
 
     # left free on the disk after every write, for the closing attributes (the error,
     # the energy audit) and the metadata a write adds
@@ -133,10 +134,12 @@ class RunWriter:
         # the layout is written under a temporary name and renamed into place when it is
         # complete: a process killed meanwhile leaves no half-made file at `path`
         path = Path(path)
-        part = path.with_name(f".{path.name}.{os.getpid()}.part")
+        # created exclusively (O_EXCL | O_NOFOLLOW) under a random name
+        part = output_guard.create_exclusive(path.parent, f".{path.name}.", ".part")
         writer = cls(part, len(md_nodes), motor, agitator, every=every, precision=precision)
         try:
             writer._create_layout(md_nodes, config_yaml, resolved, settings)
+            writer.identity = output_guard.identity_of(part)  # a rename keeps it
             os.replace(part, path)
         finally:
             part.unlink(missing_ok=True)
@@ -277,8 +280,9 @@ class RunWriter:
         self._check_space(start, upto)
         s_start, s_end = self.string_rows(start), self.string_rows(upto)
 
-        # "r+": a file deleted during the run is an error, not silently created anew
-        with h5py.File(self.path, "r+") as f:
+        # "r+": a file deleted during the run is an error, not silently created anew;
+        # a file replaced under the run is refused before anything is written to it
+        with output_guard.open_own(self.path, self.identity) as f:
             for name, parts in self.pending.items():
                 values = np.concatenate(parts) if len(parts) > 1 else parts[0]
                 first, last = (s_start, s_end) if name.startswith("string/") else (start, upto)
@@ -329,7 +333,7 @@ class RunWriter:
         except OSError as exc:
             if exc.errno != errno.ENOSPC:
                 raise
-        with h5py.File(self.path, "r+") as f:
+        with output_guard.open_own(self.path, self.identity) as f:
             for key, value in attrs.items():
                 f.attrs[key] = value if not isinstance(value, (dict, list)) else json.dumps(value)
             f.attrs["complete"] = bool(complete)

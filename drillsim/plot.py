@@ -23,6 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
+from drillsim.errors import OutputError
 from drillsim.summary import RunFileError, open_run
 from drillsim.units import RAD_S_TO_RPM
 
@@ -276,6 +277,10 @@ def plot_run(path: Path | str, output: Path | str, start: float | None = None,
 
     fig = make_figure(path, start, end)
     output = Path(output)
-    fig.savefig(output, dpi=110)
-    plt.close(fig)
+    try:
+        fig.savefig(output, dpi=110)
+    except OSError as exc:  # a read-only folder, a full disk
+        raise OutputError(f"cannot write {output}: {exc.strerror or exc}") from None
+    finally:
+        plt.close(fig)
     return output

@@ -32,9 +32,11 @@ from drillsim.errors import (
 from drillsim.model import Model, build_model
 from drillsim.output import RunWriter, check_writable
 from drillsim.output import string_every as output_string_every
+from drillsim.output_guard import WriterLock
 from drillsim.params import build_bundle
+from drillsim.plausibility import warn_absurd
 from drillsim.solvers.fixed import Chunk, FixedStepSolver
-from drillsim.stability import choose_step, model_step_limit
+from drillsim.stability import choose_step, model_step_limit, step_budget_problem
 from drillsim.trajectory import trajectory_from_config
 
 CHUNK_WALL_TARGET = 0.25  # s of wall time per chunk (progress and interrupt latency)
@@ -67,10 +69,14 @@ class _StopSignals:
         self.signum: int | None = None
         self.armed = False
         self._old: dict = {}
+        # 1-element int arrays the kernels read while they run (FixedStepSolver.stop_flag)
+        self.flags: list[np.ndarray] = []
 
     def _handler(self, signum, frame):
         again = self.signum is not None
         self.signum = signum
+        for flag in self.flags:
+            flag[0] = 1
         if again and not self.armed:
             raise KeyboardInterrupt
 
@@ -128,6 +134,10 @@ def make_solver(model: Model):
                                 agitator_frequency=agitator_hz)
     except ValueError as exc:
         raise ConfigError([Problem("simulation.integrator.dt", str(exc))]) from None
+    # a step count no run could take (a component of micrometres): refused, exit code 2
+    refused = step_budget_problem(plan, model.bundle, limit, dt, every, agitator_hz)
+    if refused is not None:
+        raise ConfigError([Problem(*refused)]) from None
     return FixedStepSolver(model, dt, every), limit
 
 
@@ -170,6 +180,14 @@ def run(loaded, output: Path, overwrite: bool = False,
     if initial_state is not None and Path(initial_state).resolve() == output.resolve():
         raise OutputError(f"{output} is the initial state it would continue; write the "
                           f"continuation to another file")
+    # one writer per output file for the whole run: a second run is refused (exit 2)
+    with WriterLock(output):
+        return _run_locked(loaded, output, overwrite, progress, duration, chunk_wall_target,
+                           initial_state)
+
+
+def _run_locked(loaded, output: Path, overwrite: bool, progress, duration,
+                chunk_wall_target, initial_state) -> RunResult:
     try:
         check_writable(output, overwrite)
     except FileExistsError as exc:
@@ -197,6 +215,7 @@ def _run(loaded, output: Path, progress, duration, stop: _StopSignals,
         model = prepare(loaded)
     except ValueError as exc:  # as drillsim.api: a plan the builders reject
         raise ConfigError([Problem("", str(exc))], str(loaded.path)) from None
+    warn_absurd(model.bundle)  # mud denser than steel: warned, not refused
     stop.check()
     try:
         solver, limit = make_solver(model)
@@ -206,6 +225,8 @@ def _run(loaded, output: Path, progress, duration, stop: _StopSignals,
     if saved is not None:
         check_match(saved, identity)
         solver.restore(saved.carried)
+    if hasattr(solver, "stop_flag"):  # the fixed-step loop stops inside a chunk too
+        stop.flags.append(solver.stop_flag)
     plan = model.plan
     duration = float(duration if duration is not None else plan.simulation.duration)
     interval = solver.sample_interval
@@ -285,6 +306,8 @@ def _run(loaded, output: Path, progress, duration, stop: _StopSignals,
             done += len(chunk.time)
             if len(chunk.time):
                 last_energy = chunk.energy[-1]
+            if chunk.status == 2:  # the stop flag: a signal came inside the chunk
+                break
             if chunk.status != 0:
                 t_fail = float(chunk.time[-1]) if len(chunk.time) else 0.0
                 md = (f" at node {chunk.node} (MD {model.bundle.md_node[chunk.node]:.1f} m)"

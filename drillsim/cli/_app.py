@@ -49,28 +49,32 @@ def _version_callback(value: bool):
 def main(version: bool = typer.Option(False, "--version", callback=_version_callback,
                                       is_eager=True, help="Print the version and exit.")):
     """drillsim command line."""
-    show_unit_notices()
+    show_own_warnings_plainly()
 
 
-def show_unit_notices() -> None:
-    """Print a drillsim.units.UnitNotice (a mass read as a force...) as one 'note:' line
-    on stderr, once per message; every other warning keeps Python's handling."""
+def show_own_warnings_plainly() -> None:
+    """drillsim's own warnings on stderr as one line, without Python's file:line and
+    source line: a drillsim.units.UnitNotice (a mass read as a force...) as a 'note:',
+    a damaged kernel cache or a physically absurd input ('drillsim: ...') as a
+    'warning:'; every other warning keeps Python's handling."""
     import warnings
 
     from drillsim.api import UnitNotice
 
     warnings.simplefilter("default", UnitNotice)  # also resets "once per message"
-    if getattr(warnings.showwarning, "_drillsim_notes", False):
+    if getattr(warnings.showwarning, "_drillsim", False):
         return
     previous = warnings.showwarning
 
     def show(message, category, filename, lineno, file=None, line=None):
         if issubclass(category, UnitNotice):
             err(f"drillsim: note: {message}")
+        elif str(message).startswith("drillsim: "):
+            err(f"warning: {str(message).removeprefix('drillsim: ')}")
         else:
             previous(message, category, filename, lineno, file, line)
 
-    show._drillsim_notes = True
+    show._drillsim = True
     warnings.showwarning = show
 
 

@@ -19,6 +19,7 @@ def plot(
                                         "time with units ('30 s', '0.5 min'; default 0)."),
     end: Optional[str] = typer.Option(None, "--to", help="End of the window (default: the "
                                       "end of the run)."),
+    overwrite: bool = typer.Option(False, "--overwrite", help="Replace an existing figure file."),
 ):
     """The standard figure of a run: bit and surface histories, along-string envelopes.
 
@@ -32,7 +33,7 @@ def plot(
     with exit_codes():
         from drillsim import api
 
-        out = api.plot(run_file, output, start=start, end=end)
+        out = api.plot(run_file, output, start=start, end=end, overwrite=overwrite)
     err(f"wrote {out}")
 
 

@@ -51,4 +51,5 @@ def test_shell_completion_is_offered():
     text = help_text("--help")
     assert "--install-completion" in text and "--show-completion" in text
     script = CliRunner().invoke(app, ["--show-completion", "bash"])
-    assert script.exit_code == 0 and "drillsim" in script.stdout
+    assert script.exit_code == 0 and "drillsim" in script.stdout, (
+        script.output, repr(script.exception))
