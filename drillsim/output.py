@@ -65,6 +65,9 @@ class RunWriter:
     agitator: bool
     rows: int = 0
     chunk: int = 256  # rows per HDF5 chunk
+    # extra per-sample series (name, units, description, dtype), given at creation and
+    # appended by name: a program's phase and set points, replayed recordings
+    series: tuple = ()
 
     # left free on the disk after every append, for the closing attributes (the error,
     # the energy audit) and the metadata an append adds
@@ -72,14 +75,15 @@ class RunWriter:
 
     @classmethod
     def create(cls, path: Path, md_nodes: np.ndarray, config_yaml: str, resolved: dict,
-               settings: dict, motor: bool, agitator: bool, chunk: int = 256) -> "RunWriter":
+               settings: dict, motor: bool, agitator: bool, chunk: int = 256,
+               series: tuple = ()) -> "RunWriter":
         # the layout is written under a temporary name and renamed into place when it is
         # complete: a process killed meanwhile leaves no half-made file at `path`
         path = Path(path)
         part = path.with_name(f".{path.name}.{os.getpid()}.part")
         try:
             writer = cls._create_layout(part, md_nodes, config_yaml, resolved, settings,
-                                        motor, agitator, chunk)
+                                        motor, agitator, chunk, tuple(series))
             os.replace(part, path)
         finally:
             part.unlink(missing_ok=True)
@@ -88,7 +92,7 @@ class RunWriter:
 
     @classmethod
     def _create_layout(cls, path: Path, md_nodes, config_yaml, resolved, settings, motor,
-                       agitator, chunk) -> RunWriter:
+                       agitator, chunk, series=()) -> RunWriter:
         f = h5py.File(path, "w")
         f.attrs["drillsim_version"] = __version__
         f.attrs["config_yaml"] = config_yaml
@@ -118,6 +122,9 @@ class RunWriter:
             # cost in the run loop; the scalar channels stay float64
             writer._create(f, name, (0, n), (None, n), (chunk, n), units, desc,
                            dtype="i1" if name.endswith("stuck") else "f4")
+        writer.series = series
+        for name, units, desc, dtype in series:
+            writer._create(f, name, (0,), (None,), (chunk,), units, desc, dtype=dtype)
         f.close()
         return writer
 
@@ -139,7 +146,8 @@ class RunWriter:
             ds.dims[1].attach_scale(f["string/md"])
 
     def append(self, time: np.ndarray, out: np.ndarray, onode: np.ndarray,
-               energy: np.ndarray, mech: np.ndarray, bit_depth: np.ndarray) -> None:
+               energy: np.ndarray, mech: np.ndarray, bit_depth: np.ndarray,
+               series: dict | None = None) -> None:
         m = len(time)
         if m == 0:
             return
@@ -163,6 +171,8 @@ class RunWriter:
                 put(name, onode[ch, :m, :])
             for name, ch, _, _ in ENERGY_CHANNELS:
                 put(name, mech[:m] if ch is None else energy[:m, ch])
+            for name, *_ in self.series:
+                put(name, series[name][:m])
         self.rows = end
 
     def _check_space(self, start: int, end: int) -> None:
@@ -181,7 +191,8 @@ class RunWriter:
         new_chunks = -(-end // chunk) - (-(-start // chunk))  # ceil(end/c) - ceil(start/c)
         if new_chunks <= 0:
             return
-        n_scalar = len(self._scalar_channels()) + len(ENERGY_CHANNELS) + 2  # + time, depth
+        n_scalar = (len(self._scalar_channels()) + len(ENERGY_CHANNELS) + 2  # + time, depth
+                    + len(self.series))
         row_bytes = 8 * n_scalar + self.n_nodes * sum(
             1 if name.endswith("stuck") else 4 for name, *_ in NODE_CHANNELS)
         need = new_chunks * chunk * row_bytes + self.SPACE_RESERVE

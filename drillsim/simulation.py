@@ -30,6 +30,17 @@ from drillsim.errors import (
 from drillsim.model import Model, build_model
 from drillsim.output import RunWriter, check_writable
 from drillsim.params import build_bundle
+from drillsim.program import (
+    SET_POINT_CHANNELS,
+    ProgramRunner,
+    check_phases,
+    has_program,
+    phase_plan,
+    prepare_program,
+    program_duration,
+    program_phases,
+    set_point_channels,
+)
 from drillsim.solvers.fixed import Chunk, FixedStepSolver
 from drillsim.stability import choose_step, model_step_limit
 from drillsim.trajectory import trajectory_from_config
@@ -99,6 +110,13 @@ def prepare(loaded) -> Model:
     try:
         trajectory = trajectory_from_config(plan.trajectory, loaded.base_dir)
         bundle = build_bundle(plan, trajectory)
+        if has_program(plan):  # built as its first phase (drillsim.program)
+            phases = program_phases(plan)
+            model = build_model(phase_plan(plan, phases[0]), trajectory, bundle,
+                                base_dir=loaded.base_dir)
+            check_phases(plan, phases)
+            prepare_program(model, plan, phases)
+            return model
         return build_model(plan, trajectory, bundle, base_dir=loaded.base_dir)
     except ConfigError as exc:
         raise loaded.annotate(exc) from None
@@ -191,9 +209,18 @@ def _run(loaded, output: Path, progress, duration, stop: _StopSignals,
     except ConfigError as exc:
         raise loaded.annotate(exc) from None
     plan = model.plan
-    duration = float(duration if duration is not None else plan.simulation.duration)
+    program = has_program(loaded.plan)
+    if program and solver.name != "fixed":
+        raise loaded.annotate(ConfigError([Problem(
+            "simulation.integrator.method", "an operation program runs with the fixed-step "
+            "integrator (method: fixed); LSODA cannot take its set-point changes yet")]))
+    if duration is None:
+        duration = program_duration(loaded.plan) if program else plan.simulation.duration
+    duration = float(duration)
     interval = solver.sample_interval
     n_total = int(round(duration / interval))
+    runner = (ProgramRunner(model, program_phases(loaded.plan), interval, n_total)
+              if program else None)
     settings = {
         "method": solver.name,
         "dt": getattr(solver, "dt", None),
@@ -205,6 +232,8 @@ def _run(loaded, output: Path, progress, duration, stop: _StopSignals,
     }
     resolved = model.resolved_parameters()
     resolved["integrator"] = settings
+    if runner is not None:
+        resolved["program"] = runner.describe()
     # the first calls compile the kernels (seconds, more on a cold cache): done before the
     # output file exists, so that a signal meanwhile ends the run without leaving a file
     stop.check()
@@ -214,7 +243,8 @@ def _run(loaded, output: Path, progress, duration, stop: _StopSignals,
     stop.armed = True  # from here on: stop between chunks, the file kept, incomplete
     try:
         writer = RunWriter.create(output, model.bundle.md_node, loaded.text, resolved, settings,
-                                  motor=model.motor, agitator=model.agitator_node >= 0)
+                                  motor=model.motor, agitator=model.agitator_node >= 0,
+                                  series=runner.series() if runner is not None else ())
     except OSError as exc:
         raise OutputError(f"cannot create {output}: {exc}") from None
 
@@ -228,8 +258,11 @@ def _run(loaded, output: Path, progress, duration, stop: _StopSignals,
         if on_bottom and len(chunk.time):
             deepest[0] = max(deepest[0], float(np.max(chunk.out[L.O_PENETRATION])))
         bit_depth = bit_md0 + (chunk.out[L.O_BIT_POS] - x_bit0)
+        series = None
+        if runner is not None:  # the phase and the set points of these samples
+            series = runner.channels(np.rint(chunk.time / interval).astype(np.int64))
         writer.append(chunk.time, chunk.out, chunk.onode, chunk.energy, chunk.energy[:, -1],
-                      bit_depth)
+                      bit_depth, series)
 
     mech0 = float(first.energy[0, -1])
     wall0 = _time.perf_counter()
@@ -243,12 +276,16 @@ def _run(loaded, output: Path, progress, duration, stop: _StopSignals,
         write(first)  # a full disk or a vanished folder may strike at the first sample
         while done < n_total and stop.signum is None:
             m = min(chunk_samples, n_total - done)
+            if runner is not None:  # a chunk ends on the boundary of its phase
+                m = min(m, runner.samples_left(done) or m)
             t_chunk = _time.perf_counter()
             chunk = solver.run_chunk(m)
             write(chunk)
             done += len(chunk.time)
             if len(chunk.time):
                 last_energy = chunk.energy[-1]
+                if runner is not None:
+                    runner.advance_if_due(done, solver, float(chunk.out[L.O_SURF_TORQUE, -1]))
             if chunk.status != 0:
                 t_fail = float(chunk.time[-1]) if len(chunk.time) else 0.0
                 md = (f" at node {chunk.node} (MD {model.bundle.md_node[chunk.node]:.1f} m)"

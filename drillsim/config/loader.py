@@ -253,6 +253,9 @@ def load_plan_text(
     for problem in cross_checks(data, base, positions, invalid_paths=reported):
         if problem.path not in reported:
             problems.append(problem)
+    from drillsim.program import program_problems  # operation.mode / program / replay
+
+    problems += [p for p in program_problems(data, positions) if p.path not in reported]
 
     _mark_overrides(problems, applied)
     if problems or plan is None:

@@ -16,6 +16,7 @@ from pydantic import (
     Field,
     ValidationInfo,
     field_validator,
+    model_validator,
 )
 
 from drillsim.units import UnitParseError, to_plan_unit
@@ -353,8 +354,40 @@ class Rig(Strict):
     drill_line_damping_ratio: Annotated[float, Field(ge=0)] = 0.05
 
 
+MODES = ("drilling", "rotating_off_bottom", "pick_up", "slack_off", "sliding")
+Mode = Literal["drilling", "rotating_off_bottom", "pick_up", "slack_off", "sliding"]
+# the set points a phase of a program may change; unset ones carry over
+PHASE_SET_POINTS = ("surface_rpm", "wob_setpoint", "flow_rate", "trip_speed", "ramp_time")
+
+
+class Phase(Strict):
+    """One phase of `operation.program`: a mode held for `duration` seconds, its set
+    points reached from the previous phase's over `ramp_time` (drillsim.program)."""
+
+    name: str | None = None
+    mode: Mode | None = Field(None, description="default: the previous phase's mode")
+    duration: PositiveTime
+    surface_rpm: RotarySpeed | None = None
+    wob_setpoint: NonNegForce | None = None
+    flow_rate: NonNegFlow | None = None
+    trip_speed: NonNegSpeed | None = None
+    ramp_time: NonNegTime | None = Field(None, description="change from the previous phase, s")
+    control: Literal["none", "pi", "soft_torque"] | None = Field(
+        None, description="top_drive.control from this phase on")
+
+
+class Replay(Strict):
+    """`operation.replay`: recorded surface channels against time drive the set points
+    (drillsim.replay)."""
+
+    file: str
+    columns: dict[str, str] = Field(default_factory=dict, description=(
+        "channel -> HEADER[:UNIT], as tune-friction's --column CANONICAL=HEADER[:UNIT]"))
+    max_gap: PositiveTime = Field(60.0, description="longest time step between rows, s")
+
+
 class Operation(Strict):
-    mode: Literal["drilling", "rotating_off_bottom", "pick_up", "slack_off", "sliding"]
+    mode: Mode | None = Field(None, description="required unless operation.program is given")
     surface_rpm: RotarySpeed = 60.0
     flow_rate: NonNegFlow = 0.0252
     wob_setpoint: NonNegForce = 60000.0
@@ -362,6 +395,29 @@ class Operation(Strict):
     bit_depth: PositiveLength | None = Field(None, description="default: hole depth")
     ramp_time: NonNegTime = Field(2.0, description="start-up ramp of speed and block, s")
     autodriller: Autodriller = Autodriller()
+    program: list[Phase] | None = Field(None, min_length=1, description=(
+        "phases run in order in one simulation, instead of one mode"))
+    replay: Replay | None = None
+
+    @model_validator(mode="after")
+    def _first_phase_is_the_operation(self):
+        """A program's first phase sets the operation's mode and set points (the
+        initial state and every single-phase check read them); `mode` is required
+        without a program and refused with one (drillsim.program.program_problems
+        words those two with their lines)."""
+        if self.program is None:
+            if self.mode is None:
+                raise ValueError("missing required field 'mode' (or give operation.program)")
+            return self
+        first = self.program[0]
+        if self.mode is not None or first.mode is None:
+            return self  # reported with its line by drillsim.program.program_problems
+        self.mode = first.mode
+        for key in PHASE_SET_POINTS:
+            value = getattr(first, key)
+            if value is not None:
+                setattr(self, key, value)
+        return self
 
 
 # --------------------------------------------------------------------------- simulation

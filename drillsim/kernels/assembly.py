@@ -25,7 +25,7 @@ the shape of each piece (where it reads SP, inline or called) was kept as it was
 from __future__ import annotations
 
 from drillsim.kernels.bit_rock import detournay_contact, yigit_contact
-from drillsim.kernels.boundaries import autodriller_feed, autodriller_integrates, smooth_ramp
+from drillsim.kernels.boundaries import autodriller_feed, autodriller_integrates, phase_ramp
 from drillsim.kernels.enums import (
     BLOCK_AUTODRILLER,
     BLOCK_VELOCITY,
@@ -58,6 +58,7 @@ from drillsim.layout import (
     SP_B3,
     SP_BLOCK_MODE,
     SP_BLOCK_SPEED,
+    SP_BLOCK_SPEED_PREV,
     SP_BLOCK_WEIGHT,
     SP_C_DL,
     SP_CC,
@@ -85,7 +86,6 @@ from drillsim.layout import (
     SP_PDM_ETA,
     SP_PDM_RLEAK,
     SP_PDM_VR,
-    SP_RAMP,
     SP_S0,
     SP_WOB_SET,
     TH_ROTOR,
@@ -218,7 +218,12 @@ def block_velocity(t, y, n, SP, hookload):
     """Travelling-block velocity of the drawworks (m/s, downhole +) for SP_BLOCK_MODE."""
     mode = SP[SP_BLOCK_MODE]
     if mode == BLOCK_VELOCITY:
-        return SP[SP_BLOCK_SPEED] * smooth_ramp(t, SP[SP_RAMP])
+        ramp = phase_ramp(t, SP)
+        v_prev = SP[SP_BLOCK_SPEED_PREV]
+        if v_prev == 0.0:  # one mode: the start-up ramp
+            return SP[SP_BLOCK_SPEED] * ramp
+        # v_blk(t) = v_prev + (v_set - v_prev) r(t - t_0)
+        return v_prev + (SP[SP_BLOCK_SPEED] - v_prev) * ramp
     if mode == BLOCK_AUTODRILLER:
         # surface WOB = off-bottom hookload - hookload
         error = autodriller_error(SP, hookload)

@@ -7,8 +7,20 @@ from __future__ import annotations
 
 import math
 
+from drillsim.kernels.enums import RAMP_LINEAR
 from drillsim.kernels.jit import kernel
-from drillsim.layout import N_SP, SP_AG_F0, SP_AG_FA, SP_AG_FREQ, SP_AG_TABLE_N, SP_RAMP
+from drillsim.layout import (
+    N_SP,
+    SP_AG_F0,
+    SP_AG_FA,
+    SP_AG_FREQ,
+    SP_AG_PHASE,
+    SP_AG_TABLE_N,
+    SP_PHASE_RAMP,
+    SP_PHASE_T0,
+    SP_RAMP,
+    SP_RAMP_SHAPE,
+)
 
 
 @kernel
@@ -23,9 +35,38 @@ def smooth_ramp(t, ramp_time):
 
 
 @kernel
-def agitator_force(t, f0, fa, freq, ramp_time):
-    """F_ag = F_0 + F_a sin(2 pi f t), amplitude ramped in with the start-up ramp (N)."""
-    return f0 + smooth_ramp(t, ramp_time) * fa * math.sin(2.0 * math.pi * freq * t)
+def linear_ramp(t, ramp_time):
+    """0 -> 1 linearly over ramp_time: s = t / T_ramp, clipped to [0, 1]."""
+    if ramp_time <= 0.0 or t >= ramp_time:
+        return 1.0
+    if t <= 0.0:
+        return 0.0
+    return t / ramp_time
+
+
+@kernel
+def ramped(previous, target, ramp):
+    """A set point on its way from `previous` to `target` at ramp progress r (0..1):
+    x(t) = x_prev + (x_set - x_prev) r."""
+    return previous + (target - previous) * ramp
+
+
+@kernel
+def phase_ramp(t, SP):
+    """Progress 0 -> 1 of the current set-point change of a program: r(t - t_0) over
+    T = SP_PHASE_RAMP, smooth (3 s^2 - 2 s^3) or linear (replay). A run of one mode has
+    t_0 = 0 and T = the start-up ramp, so r is the start-up ramp."""
+    tau = t - SP[SP_PHASE_T0]
+    if SP[SP_RAMP_SHAPE] == RAMP_LINEAR:
+        return linear_ramp(tau, SP[SP_PHASE_RAMP])
+    return smooth_ramp(tau, SP[SP_PHASE_RAMP])
+
+
+@kernel
+def agitator_force(t, f0, fa, freq, ramp_time, phase):
+    """F_ag = F_0 + F_a sin(2 pi f t + phi), amplitude ramped in with the start-up ramp
+    (N); phi keeps the force continuous where a program changes f."""
+    return f0 + smooth_ramp(t, ramp_time) * fa * math.sin(2.0 * math.pi * freq * t + phase)
 
 
 @kernel
@@ -59,7 +100,8 @@ def agitator_force_at(t, SP):
     if SP[SP_AG_TABLE_N] >= 2.0:
         # F = F_mean + ramp (F_table(t) - F_mean), F_mean stored in SP_AG_F0
         return SP[SP_AG_F0] + smooth_ramp(t, SP[SP_RAMP]) * (table_force(t, SP) - SP[SP_AG_F0])
-    return agitator_force(t, SP[SP_AG_F0], SP[SP_AG_FA], SP[SP_AG_FREQ], SP[SP_RAMP])
+    return agitator_force(t, SP[SP_AG_F0], SP[SP_AG_FA], SP[SP_AG_FREQ], SP[SP_RAMP],
+                          SP[SP_AG_PHASE])
 
 
 @kernel

@@ -19,7 +19,8 @@ The controller *states* (TD_INT, TD_TORQUE, TD_TLP) are advanced by the time sch
 
 from __future__ import annotations
 
-from drillsim.kernels.boundaries import smooth_ramp
+from drillsim.kernels.boundaries import phase_ramp
+from drillsim.kernels.enums import RAMP_LINEAR
 from drillsim.kernels.jit import kernel
 from drillsim.kernels.top_drive import (
     drive_torque_ceiling,
@@ -28,8 +29,11 @@ from drillsim.kernels.top_drive import (
     vf_supply_frequency,
 )
 from drillsim.layout import (
+    SP_OMEGA_PREV,
     SP_OMEGA_SET,
-    SP_RAMP,
+    SP_PHASE_RAMP,
+    SP_PHASE_T0,
+    SP_RAMP_SHAPE,
     SP_TD_FBASE,
     SP_TD_KI,
     SP_TD_KP,
@@ -41,9 +45,14 @@ from drillsim.layout import (
 
 @kernel
 def speed_set_point(t, SP):
-    """Quill speed set point reached by the smooth start-up ramp (rad/s); the prescribed
-    quill turns at it."""
-    return SP[SP_OMEGA_SET] * smooth_ramp(t, SP[SP_RAMP])
+    """Quill speed set point (rad/s) on the ramp of the current phase; the prescribed
+    quill turns at it. One mode: w_prev = 0, t_0 = 0, the start-up ramp."""
+    ramp = phase_ramp(t, SP)
+    w_prev = SP[SP_OMEGA_PREV]
+    if w_prev == 0.0:
+        return SP[SP_OMEGA_SET] * ramp
+    # omega_set(t) = w_prev + (w_set - w_prev) r(t - t_0)
+    return w_prev + (SP[SP_OMEGA_SET] - w_prev) * ramp
 
 
 @kernel
@@ -56,9 +65,22 @@ def smooth_ramp_rate(t, ramp_time):
 
 
 @kernel
+def phase_ramp_rate(t, SP):
+    """d/dt of `boundaries.phase_ramp` (1/s)."""
+    tau = t - SP[SP_PHASE_T0]
+    ramp_time = SP[SP_PHASE_RAMP]
+    if SP[SP_RAMP_SHAPE] == RAMP_LINEAR:
+        if ramp_time <= 0.0 or tau >= ramp_time or tau <= 0.0:
+            return 0.0
+        return 1.0 / ramp_time
+    return smooth_ramp_rate(tau, ramp_time)
+
+
+@kernel
 def prescribed_quill_acceleration(t, SP):
     """d omega_td / dt of the prescribed quill speed (rad/s2)."""
-    return SP[SP_OMEGA_SET] * smooth_ramp_rate(t, SP[SP_RAMP])
+    # d omega_set/dt = (w_set - w_prev) dr/dt
+    return (SP[SP_OMEGA_SET] - SP[SP_OMEGA_PREV]) * phase_ramp_rate(t, SP)
 
 
 @kernel

@@ -38,6 +38,10 @@ BLOCK_HOLD = 0.0
 BLOCK_VELOCITY = 1.0  # constant velocity SP_BLOCK_SPEED after the ramp
 BLOCK_AUTODRILLER = 2.0  # PI loop on the surface WOB
 
+# SP_RAMP_SHAPE (set-point changes of a program)
+RAMP_SMOOTH = 0.0  # 3 s^2 - 2 s^3, zero slope at both ends (the start-up ramp)
+RAMP_LINEAR = 1.0  # straight line: linear interpolation between replayed samples
+
 # SP_MOTOR
 MOTOR_NONE = 0.0
 MOTOR_PDM = 1.0  # positive-displacement mud motor: the rotor is its own DOF

@@ -39,7 +39,7 @@ from drillsim.kernels.assembly import (
     yigit_forces,
 )
 from drillsim.kernels.bit_rock import linear_rop
-from drillsim.kernels.boundaries import agitator_force_at, smooth_ramp
+from drillsim.kernels.boundaries import agitator_force_at, phase_ramp, ramped
 from drillsim.kernels.drive_law import (
     open_loop_torque,
     speed_loop_command,
@@ -112,6 +112,7 @@ from drillsim.layout import (
     SP_KR,
     SP_M_HOOK,
     SP_MOTOR,
+    SP_OMEGA_PREV,
     SP_OMEGA_SET,
     SP_PDM_JR,
     SP_RAMP,
@@ -149,17 +150,24 @@ def top_drive_update(t, h, y, b, SP, tau0):
     j_td = SP[SP_J_TD]
     n_g = SP[SP_TD_NG]
     t_lim = SP[SP_TD_TLIM]
-    ramp = smooth_ramp(t, SP[SP_RAMP])
+    # the set point on the ramp of the phase, drive_law.speed_set_point written out:
+    # with w_prev = 0 (one mode) it is the product the V/f law always took
+    ramp = phase_ramp(t, SP)
+    w_prev = SP[SP_OMEGA_PREV]
     control = SP[SP_TD_CONTROL]
     if control == CONTROL_NONE:
         # V/f: the supply frequency puts the synchronous speed at the set quill speed
-        t_q, slope = open_loop_torque(w, SP[SP_OMEGA_SET] * ramp, SP, n_g, t_lim)
+        if w_prev == 0.0:
+            t_q, slope = open_loop_torque(w, SP[SP_OMEGA_SET] * ramp, SP, n_g, t_lim)
+        else:
+            t_q, slope = open_loop_torque(w, ramped(w_prev, SP[SP_OMEGA_SET], ramp), SP, n_g,
+                                          t_lim)
         # J (w' - w)/h = T_q + dT_q/dw (w' - w) - tau_0   (slope <= 0, implicit)
         w_new = w + h * (t_q - tau0) / (j_td - h * slope)
         t_drive = t_q + slope * (w_new - w)
         y[b + TD_TORQUE] = t_drive
         return w_new, t_drive
-    ref = SP[SP_OMEGA_SET] * ramp
+    ref = SP[SP_OMEGA_SET] * ramp if w_prev == 0.0 else ramped(w_prev, SP[SP_OMEGA_SET], ramp)
     if control == CONTROL_SOFT_TORQUE:
         # soft torque: W_ref = W_set - (tau_0 - tau_lp)/Z_c ; tau_lp' = (tau_0 - tau_lp)/T_f
         # engaged after the start-up ramp (the low-pass tracks tau_0 during it)

@@ -36,6 +36,9 @@ def operation_parameters(plan: WellPlan, SP: np.ndarray, block_mode: float,
     # sliding: the top drive holds the string still, only the motor turns the bit
     SP[L.SP_OMEGA_SET] = 0.0 if sliding else surface_speed(op)
     SP[L.SP_RAMP] = op.ramp_time
+    # one mode is a program of one phase: its set points change from 0 at t = 0 over
+    # the start-up ramp (drillsim.program rewrites these at each later phase)
+    SP[L.SP_PHASE_RAMP] = op.ramp_time
     SP[L.SP_BLOCK_MODE] = block_mode
     SP[L.SP_BLOCK_SPEED] = block_speed(op)
     SP[L.SP_WOB_SET] = op.wob_setpoint
