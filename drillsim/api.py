@@ -202,13 +202,15 @@ def run(plan: PlanLike, output: Path | str, overrides: Sequence[str] | None = No
     return RunReport(result, summary(result.path))
 
 
-def summary(run_file: Path | str, start: float | None = None) -> dict:
+def summary(run_file: Path | str, start: float | None = None, *,
+            phase: int | str | None = None) -> dict:
     """Key metrics of a run file over [start, end] (default: the second half), SI units
-    (PRODUCT.md "Summary metrics"). RunFileError (exit code 2) for a file that is not a
-    drillsim run."""
+    (PRODUCT.md "Summary metrics"); `phase` (from 1, or its name) takes the second half
+    of that phase of a program. RunFileError (exit code 2) for a file that is not a
+    drillsim run or has no such phase."""
     from drillsim.summary import summarize
 
-    return summarize(run_file, start)
+    return summarize(run_file, start, phase=phase)
 
 
 def plot(run_file: Path | str, output: Path | str | None = None) -> Path:

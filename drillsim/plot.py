@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from drillsim.summary import RunFileError, open_run
+from drillsim.summary import RunFileError, open_run, run_phases
 from drillsim.units import RAD_S_TO_RPM
 
 
@@ -38,6 +38,7 @@ def plot_run(path: Path | str, output: Path | str) -> Path:
         name = path.stem
         complete = bool(f.attrs.get("complete", False))
         data = [(f[s][:] * k, label) for s, k, label in series]
+        phases = run_phases(f, float(t[-1])) if "operation/phase" in f else []
     fig = plt.figure(figsize=(12, 9), constrained_layout=True)
     grid = fig.add_gridspec(4, 2)
     for k, (values, label) in enumerate(data):
@@ -47,6 +48,7 @@ def plot_run(path: Path | str, output: Path | str) -> Path:
         ax.grid(alpha=0.3)
         if k >= 4:
             ax.set_xlabel("time (s)")
+        _shade_phases(ax, phases, float(t[-1]), label=k < 2)
     ax = fig.add_subplot(grid[3, 0])
     ax.plot(md, axial, lw=1.0)
     ax.axhline(0.0, color="k", lw=0.5)
@@ -63,3 +65,16 @@ def plot_run(path: Path | str, output: Path | str) -> Path:
     fig.savefig(output, dpi=110)
     plt.close(fig)
     return output
+
+
+def _shade_phases(ax, phases: list[dict], t_end: float, label: bool) -> None:
+    """Shade every other phase of a program and, on the top axes, name each phase."""
+    for k, phase in enumerate(phases):
+        start, end = float(phase["start"]), min(float(phase["end"]), t_end)
+        if start >= t_end:
+            break
+        if k % 2 == 1:
+            ax.axvspan(start, end, color="0.9", zorder=0, lw=0)
+        if label:
+            ax.text(0.5 * (start + end), 1.0, str(phase["name"]), transform=ax.get_xaxis_transform(),
+                    ha="center", va="bottom", fontsize=7, clip_on=False)

@@ -16,15 +16,18 @@ def summary(
     run_file: Path = typer.Argument(..., help="HDF5 file written by drillsim run."),
     start: Optional[float] = typer.Option(None, "--from", help="Start of the window, s (default: half the run)."),
     as_json: bool = typer.Option(False, "--json", help="Print one JSON object on stdout."),
+    phase: Optional[str] = typer.Option(
+        None, "--phase", help="Second half of this phase of a program: its number (from 1) "
+        "or its name."),
 ):
     """Key metrics of a run over a time window.
 
-    Example: drillsim summary run.h5 --from 10 --json
+    Example: drillsim summary run.h5 --from 10 --json; drillsim summary run.h5 --phase drill
     """
     with exit_codes():
         from drillsim import api
 
-        data = api.summary(run_file, start)
+        data = api.summary(run_file, start, phase=phase)
     if as_json:
         print_json(data)
     else:
