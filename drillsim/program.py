@@ -49,6 +49,8 @@ from drillsim.kernels.enums import (
     BLOCK_AUTODRILLER,
     BLOCK_HOLD,
     BLOCK_VELOCITY,
+    RAMP_LINEAR,
+    RAMP_SMOOTH,
     TD_CONTROLS,
     TD_MODELS,
     TD_PRESCRIBED,
@@ -62,7 +64,7 @@ ON_BOTTOM_MODES = ("drilling", "sliding")
 # the per-phase scalars a boundary rewrites (the ramp bookkeeping is set apart)
 PHASE_SCALARS = (L.SP_TD_MODEL, L.SP_TD_CONTROL, L.SP_OMEGA_SET, L.SP_BLOCK_MODE,
                  L.SP_BLOCK_SPEED, L.SP_WOB_SET, L.SP_FLOW, L.SP_PHASE_RAMP, L.SP_AG_FA,
-                 L.SP_AG_FREQ)
+                 L.SP_AG_FREQ, L.SP_RAMP_SHAPE)
 
 
 # --------------------------------------------------------------------------- input checks
@@ -116,6 +118,9 @@ class ProgramPhase:
     control: str  # top_drive.control during the phase
     start: float  # s
     end: float  # s, as planned (the run rounds it to a sample)
+    # a replayed interval: the block's velocity (m/s, downhole +) and linear set points
+    block_velocity: float | None = None
+    linear: bool = False
 
     @property
     def on_bottom(self) -> bool:
@@ -127,7 +132,7 @@ class ProgramPhase:
                 "start": self.start, "end": self.end, "surface_rpm": op.surface_rpm,
                 "wob_setpoint": op.wob_setpoint, "flow_rate": op.flow_rate,
                 "trip_speed": op.trip_speed, "ramp_time": op.ramp_time,
-                "control": self.control}
+                "control": self.control, "block_velocity": self.block_velocity}
 
 
 def has_program(plan: WellPlan) -> bool:
@@ -159,12 +164,13 @@ def program_phases(plan: WellPlan, duration: float | None = None) -> list[Progra
     return phases
 
 
-def program_duration(plan: WellPlan) -> float:
-    """Simulated time of the plan: the phases' total, unless simulation.duration is given
-    (then the run ends there: the last phase is held on, or the program is cut short)."""
-    if plan.operation.program is None or "duration" in plan.simulation.model_fields_set:
+def program_duration(plan: WellPlan, phases: list[ProgramPhase]) -> float:
+    """Simulated time of a program or replay: the phases' total, unless
+    simulation.duration is given (then the run ends there: the last phase is held on,
+    or the program is cut short)."""
+    if "duration" in plan.simulation.model_fields_set:
         return float(plan.simulation.duration)
-    return float(sum(p.duration for p in plan.operation.program))
+    return float(phases[-1].end)
 
 
 def phase_plan(plan: WellPlan, phase: ProgramPhase) -> WellPlan:
@@ -211,7 +217,11 @@ def phase_scalars(plan: WellPlan, bundle, phase: ProgramPhase) -> dict[int, floa
         L.SP_WOB_SET: op.wob_setpoint,
         L.SP_FLOW: op.flow_rate,
         L.SP_PHASE_RAMP: op.ramp_time,
+        L.SP_RAMP_SHAPE: RAMP_LINEAR if phase.linear else RAMP_SMOOTH,
     }
+    if phase.block_velocity is not None:  # a replayed block
+        values[L.SP_BLOCK_MODE] = BLOCK_VELOCITY
+        values[L.SP_BLOCK_SPEED] = phase.block_velocity
     # the agitator's frequency and amplitude follow the flow (its own laws)
     SP = np.zeros(L.N_SP)
     NP = np.zeros((L.N_NP, bundle.n))
@@ -223,9 +233,11 @@ def phase_scalars(plan: WellPlan, bundle, phase: ProgramPhase) -> dict[int, floa
 
 def prepare_program(model, plan: WellPlan, phases: list[ProgramPhase]) -> None:
     """Adjust a model built from the first phase for the phases that follow: a program
-    that reaches bottom keeps the plan's bit-rock model throughout, the rock face at the
-    hole depth below a bit that starts off bottom."""
-    if not any(p.on_bottom for p in phases) or phases[0].on_bottom:
+    that reaches bottom (and a replay, whose block may take it there) keeps the plan's
+    bit-rock model throughout, the rock face at the hole depth below a bit that starts
+    off bottom."""
+    reaches_bottom = any(p.on_bottom or p.block_velocity is not None for p in phases)
+    if not reaches_bottom or phases[0].on_bottom:
         return
     bundle = model.bundle
     bit_rock_parameters(plan, bundle, model.SP, BIT_MODELS[plan.bit_rock.model])
@@ -239,8 +251,10 @@ def prepare_program(model, plan: WellPlan, phases: list[ProgramPhase]) -> None:
 class ProgramRunner:
     """Phase boundaries in samples and the scalar rewrites at each boundary."""
 
-    def __init__(self, model, phases: list[ProgramPhase], interval: float, n_total: int):
+    def __init__(self, model, phases: list[ProgramPhase], interval: float, n_total: int,
+                 recorded: dict | None = None):
         self.model = model
+        self.recorded = recorded or {}  # /field/<name> -> (time, values) of a replay
         self.phases = phases
         self.interval = interval
         ends = [int(round(p.end / interval)) for p in phases]
@@ -261,11 +275,17 @@ class ProgramRunner:
 
     def series(self) -> tuple:
         """The per-sample series the writer adds (drillsim.output.RunWriter)."""
-        return tuple(SET_POINT_CHANNELS)
+        return tuple(SET_POINT_CHANNELS) + tuple(
+            (name, FIELD_UNITS[name], f"recorded {name[6:].replace('_', ' ')}, interpolated "
+             "to the samples (operation.replay)", "f8") for name in self.recorded)
 
     def channels(self, sample_numbers: np.ndarray) -> dict:
         """Their values at these samples, all in the current phase."""
-        return set_point_channels(self, sample_numbers)
+        out = set_point_channels(self, sample_numbers)
+        t = sample_numbers * self.interval
+        for name, (times, values) in self.recorded.items():
+            out[name] = np.interp(t, times, values, left=np.nan, right=np.nan)
+        return out
 
     def samples_left(self, done: int) -> int:
         """Samples from `done` to the end of the current phase."""
@@ -310,8 +330,11 @@ class ProgramRunner:
             y[b + L.TD_TORQUE] = surface_torque
             y[b + L.TD_TLP] = surface_torque
             y[b + L.TD_INT] = 0.0
-        # the block velocity the change starts from: the drawworks' last
+        # the block velocity the change starts from: the drawworks' last (a replayed
+        # block steps to the mean velocity of its interval)
         v_prev = float(solver.aux[L.A_VBLK]) if new[L.SP_BLOCK_MODE] == BLOCK_VELOCITY else 0.0
+        if self.phases[k].block_velocity is not None:
+            v_prev = new[L.SP_BLOCK_SPEED]
         if new[L.SP_BLOCK_MODE] == BLOCK_AUTODRILLER and SP[L.SP_BLOCK_MODE] != BLOCK_AUTODRILLER:
             y[b + L.FEED_INT] = 0.0
         # phi' = phi + 2 pi (f_old - f_new) t_b keeps sin(2 pi f t + phi) continuous
@@ -345,6 +368,8 @@ def set_point_channels(runner: ProgramRunner, sample_numbers: np.ndarray) -> dic
     }
 
 
+FIELD_UNITS = {"field/hookload": "N", "field/surface_torque": "N m"}
+
 SET_POINT_CHANNELS = [
     ("operation/phase", "1", "phase of the program (from 1) of each sample", "i4"),
     ("operation/top_drive_speed_setpoint", "rad/s", "quill speed set point on its ramp "
@@ -355,3 +380,17 @@ SET_POINT_CHANNELS = [
     ("operation/wob_setpoint", "N", "surface WOB set point of the autodriller", "f8"),
     ("operation/flow_rate", "m3/s", "flow rate", "f8"),
 ]
+
+
+def run_phases_of(loaded) -> tuple[list[ProgramPhase], dict] | None:
+    """(phases, recordings) of a loaded plan with a program or a replay; None for one
+    mode. Reading a replay log may raise FieldDataError (exit code 2)."""
+    plan = loaded.plan
+    if plan.operation.program is not None:
+        return program_phases(plan), {}
+    if plan.operation.replay is not None:
+        from drillsim.replay import read_replay, recorded_channels, replay_phases
+
+        log = read_replay(plan, loaded.base_dir)
+        return replay_phases(plan, log), recorded_channels(log)
+    return None

@@ -31,15 +31,12 @@ from drillsim.model import Model, build_model
 from drillsim.output import RunWriter, check_writable
 from drillsim.params import build_bundle
 from drillsim.program import (
-    SET_POINT_CHANNELS,
     ProgramRunner,
     check_phases,
-    has_program,
     phase_plan,
     prepare_program,
     program_duration,
-    program_phases,
-    set_point_channels,
+    run_phases_of,
 )
 from drillsim.solvers.fixed import Chunk, FixedStepSolver
 from drillsim.stability import choose_step, model_step_limit
@@ -110,8 +107,9 @@ def prepare(loaded) -> Model:
     try:
         trajectory = trajectory_from_config(plan.trajectory, loaded.base_dir)
         bundle = build_bundle(plan, trajectory)
-        if has_program(plan):  # built as its first phase (drillsim.program)
-            phases = program_phases(plan)
+        found = run_phases_of(loaded)
+        if found is not None:  # a program or a replay: built as its first phase
+            phases = found[0]
             model = build_model(phase_plan(plan, phases[0]), trajectory, bundle,
                                 base_dir=loaded.base_dir)
             check_phases(plan, phases)
@@ -209,17 +207,18 @@ def _run(loaded, output: Path, progress, duration, stop: _StopSignals,
     except ConfigError as exc:
         raise loaded.annotate(exc) from None
     plan = model.plan
-    program = has_program(loaded.plan)
+    found = run_phases_of(loaded)
+    program = found is not None
     if program and solver.name != "fixed":
         raise loaded.annotate(ConfigError([Problem(
             "simulation.integrator.method", "an operation program runs with the fixed-step "
             "integrator (method: fixed); LSODA cannot take its set-point changes yet")]))
     if duration is None:
-        duration = program_duration(loaded.plan) if program else plan.simulation.duration
+        duration = program_duration(loaded.plan, found[0]) if program else plan.simulation.duration
     duration = float(duration)
     interval = solver.sample_interval
     n_total = int(round(duration / interval))
-    runner = (ProgramRunner(model, program_phases(loaded.plan), interval, n_total)
+    runner = (ProgramRunner(model, found[0], interval, n_total, recorded=found[1])
               if program else None)
     settings = {
         "method": solver.name,
