@@ -325,6 +325,11 @@ class ProgramRunner:
             w_prev = float(SP[L.SP_OMEGA_SET])  # no change: no ramp
         else:
             w_prev = float(speed_set_point(t_b, SP))
+        if was_prescribed != now_prescribed:
+            # the quill's inertia enters (or leaves) the mechanical energy with the
+            # induction drive: the drive's work spins it up (or brakes it), 1/2 J w^2
+            e_quill = 0.5 * SP[L.SP_J_TD] * y[b + L.W_TD] ** 2
+            solver.E[L.E_TOP_DRIVE] += e_quill if was_prescribed else -e_quill
         if was_prescribed and not now_prescribed:
             # the drive takes over the torque the quill carries, its loop from rest
             y[b + L.TD_TORQUE] = surface_torque

@@ -1,0 +1,36 @@
+"""Plans for the program tests: a shipped well with its operation block replaced."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import h5py
+
+from drillsim.config.loader import load_plan_text
+
+ROOT = Path(__file__).resolve().parents[2]
+CONFIGS = ROOT / "configs"
+
+
+def with_operation(config: str, operation: str, simulation: str = "", extra: str = "") -> str:
+    """The text of configs/`config` with its `operation:` and `simulation:` blocks
+    replaced by the given YAML (each a block starting with its key); `extra` top-level
+    keys are added."""
+    text = (CONFIGS / config).read_text()
+    head = text[:text.index("operation:")]
+    return head + extra + operation.strip() + "\n" + (simulation.strip() + "\n" if simulation
+                                                      else "")
+
+
+def load(text: str, base_dir: Path | None = None, overrides=()):
+    return load_plan_text(text, base_dir or ROOT, "plan.yaml", list(overrides))
+
+
+def datasets(path: Path) -> dict:
+    found = {}
+    with h5py.File(path, "r") as f:
+        def visit(name, obj):
+            if isinstance(obj, h5py.Dataset):
+                found[name] = obj[()]
+        f.visititems(visit)
+    return found
