@@ -247,3 +247,42 @@ def recorded_channels(log: ReplayLog) -> dict[str, tuple[np.ndarray, np.ndarray]
     """/field/<name> -> (time, values) of the recordings the log holds."""
     return {f"field/{name}": (log.time, log.values[name]) for name in RECORDED
             if name in log.values}
+
+
+def write_surface_log(run_file: Path | str, path: Path | str, every: float = 0.5) -> int:
+    """Write the surface channels of a run of a program as a replay log (CSV) with a row
+    every `every` seconds: what a rig would record (the set points for the rpm, the
+    flow and the WOB, the block height, the hookload and the torque) and the mode.
+    Returns the number of rows. A synthetic log for checking a replay against its
+    source (docs/studies/programs.md)."""
+    import json
+
+    import h5py
+
+    with h5py.File(run_file, "r") as f:
+        if "operation/phase" not in f:
+            raise FieldDataError(f"{run_file} is not the run of a program (no /operation/phase)")
+        t = f["time"][:]
+        step = float(t[1] - t[0])
+        stride = max(int(round(every / step)), 1)
+        rows = np.arange(0, t.size, stride)
+        modes = {p["number"]: p["mode"] for p in
+                 json.loads(f.attrs["resolved_parameters"])["program"]}
+        rpm = f["operation/top_drive_speed_setpoint"][:][rows] * 60.0 / (2.0 * np.pi)
+        # height of the block, rising when pulling: minus its downhole displacement
+        height = -f["surface/block_position"][:][rows]
+        flow = f["operation/flow_rate"][:][rows]
+        wob = f["operation/wob_setpoint"][:][rows] / 1e3
+        hookload = f["surface/hookload"][:][rows] / 1e3
+        torque = f["surface/torque"][:][rows] / 1e3
+        phase = f["operation/phase"][:][rows]
+        source = Path(run_file).name
+    with open(path, "w", encoding="utf-8") as out:
+        out.write(f"# synthetic surface log: the surface channels of {source} every "
+                  f"{stride * step:g} s (drillsim.replay.write_surface_log)\n")
+        out.write("time_s,surface_rpm,block_position_m,flow_rate_m3_per_s,wob_setpoint_kN,"
+                  "hookload_kN,surface_torque_kNm,mode\n")
+        for k, r in enumerate(rows):
+            out.write(f"{t[r]:.6f},{rpm[k]:.6f},{height[k]:.9f},{flow[k]:.9g},{wob[k]:.6g},"
+                      f"{hookload[k]:.6f},{torque[k]:.6f},{modes[int(phase[k])]}\n")
+    return int(rows.size)
