@@ -256,12 +256,23 @@ def _run(loaded, output: Path, progress, duration, stop: _StopSignals,
     def write(chunk: Chunk) -> None:
         if on_bottom and len(chunk.time):
             deepest[0] = max(deepest[0], float(np.max(chunk.out[L.O_PENETRATION])))
+        if runner is not None:  # a program: held, and appended with the chunks that follow
+            pending.hold(chunk, runner.channels(np.rint(chunk.time / interval).astype(np.int64)))
+            return
         bit_depth = bit_md0 + (chunk.out[L.O_BIT_POS] - x_bit0)
-        series = None
-        if runner is not None:  # the phase and the set points of these samples
-            series = runner.channels(np.rint(chunk.time / interval).astype(np.int64))
         writer.append(chunk.time, chunk.out, chunk.onode, chunk.energy, chunk.energy[:, -1],
-                      bit_depth, series)
+                      bit_depth)
+
+    def flush() -> None:
+        """Append the held chunks of a program as one (its phase boundaries cut the
+        solver's chunks, not the file's appends)."""
+        chunk, series = pending.take()
+        if chunk is not None:
+            bit_depth = bit_md0 + (chunk.out[L.O_BIT_POS] - x_bit0)
+            writer.append(chunk.time, chunk.out, chunk.onode, chunk.energy,
+                          chunk.energy[:, -1], bit_depth, series)
+
+    pending = HeldChunks()
 
     mech0 = float(first.energy[0, -1])
     wall0 = _time.perf_counter()
@@ -273,6 +284,7 @@ def _run(loaded, output: Path, progress, duration, stop: _StopSignals,
     status_error: SolverError | None = None
     try:
         write(first)  # a full disk or a vanished folder may strike at the first sample
+        flush()
         while done < n_total and stop.signum is None:
             m = min(chunk_samples, n_total - done)
             if runner is not None:  # a chunk ends on the boundary of its phase
@@ -280,6 +292,8 @@ def _run(loaded, output: Path, progress, duration, stop: _StopSignals,
             t_chunk = _time.perf_counter()
             chunk = solver.run_chunk(m)
             write(chunk)
+            if pending.samples >= chunk_samples or chunk.status != 0 or stop.signum is not None:
+                flush()
             done += len(chunk.time)
             if len(chunk.time):
                 last_energy = chunk.energy[-1]
@@ -308,6 +322,7 @@ def _run(loaded, output: Path, progress, duration, stop: _StopSignals,
                 chunk_samples = int(min(max(1, rate * chunk_wall_target), 5000))
             if progress is not None:
                 progress(done * interval, duration)
+        flush()
     except OSError as exc:
         wall = _time.perf_counter() - wall0
         try:
@@ -341,6 +356,36 @@ def _run(loaded, output: Path, progress, duration, stop: _StopSignals,
                                     f"{output} kept with complete = false")
     return RunResult(output, complete, done * interval, wall, getattr(solver, "dt", 0.0),
                      model.n, audit)
+
+
+class HeldChunks:
+    """Chunks of a program's run (with their set-point series) held for one append."""
+
+    def __init__(self):
+        self.items: list[tuple[Chunk, dict]] = []
+
+    @property
+    def samples(self) -> int:
+        return sum(len(chunk.time) for chunk, _ in self.items)
+
+    def hold(self, chunk: Chunk, series: dict) -> None:
+        self.items.append((chunk, series))
+
+    def take(self) -> tuple[Chunk | None, dict | None]:
+        """The held chunks as one, and their series; (None, None) when none is held."""
+        items, self.items = self.items, []
+        if not items:
+            return None, None
+        if len(items) == 1:
+            return items[0]
+        chunks = [chunk for chunk, _ in items]
+        joined = Chunk(np.concatenate([c.time for c in chunks]),
+                       np.concatenate([c.out for c in chunks], axis=1),
+                       np.concatenate([c.onode for c in chunks], axis=1),
+                       np.concatenate([c.energy for c in chunks], axis=0),
+                       chunks[-1].status, chunks[-1].node)
+        series = {name: np.concatenate([s[name] for _, s in items]) for name in items[0][1]}
+        return joined, series
 
 
 ENERGY_TOLERANCE = 0.005  # relative residual of the energy audit (MODEL.md V14)
