@@ -386,16 +386,3 @@ SET_POINT_CHANNELS = [
     ("operation/flow_rate", "m3/s", "flow rate", "f8"),
 ]
 
-
-def run_phases_of(loaded) -> tuple[list[ProgramPhase], dict] | None:
-    """(phases, recordings) of a loaded plan with a program or a replay; None for one
-    mode. Reading a replay log may raise FieldDataError (exit code 2)."""
-    plan = loaded.plan
-    if plan.operation.program is not None:
-        return program_phases(plan), {}
-    if plan.operation.replay is not None:
-        from drillsim.replay import read_replay, recorded_channels, replay_phases
-
-        log = read_replay(plan, loaded.base_dir)
-        return replay_phases(plan, log), recorded_channels(log)
-    return None

@@ -39,6 +39,7 @@ from drillsim.config.schema import MODES, WellPlan
 from drillsim.errors import FieldDataError
 from drillsim.fieldfile import TableFileError, column, read_table, split_unit_suffix
 from drillsim.paths import resolve_relative
+from drillsim.program import ProgramPhase
 
 # channel -> quantity kind of drillsim.units (None: words)
 CHANNELS: dict[str, str | None] = {
@@ -211,10 +212,8 @@ def read_replay(plan: WellPlan, base_dir: Path | str | None) -> ReplayLog:
     return log
 
 
-def replay_phases(plan: WellPlan, log: ReplayLog) -> list:
+def replay_phases(plan: WellPlan, log: ReplayLog) -> list[ProgramPhase]:
     """One program phase per interval of the log (drillsim.program.ProgramPhase)."""
-    from drillsim.program import ProgramPhase
-
     op = plan.operation
     t = log.time
     v = log.values

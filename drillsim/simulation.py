@@ -36,7 +36,7 @@ from drillsim.program import (
     phase_plan,
     prepare_program,
     program_duration,
-    run_phases_of,
+    program_phases,
 )
 from drillsim.solvers.fixed import Chunk, FixedStepSolver
 from drillsim.stability import choose_step, model_step_limit
@@ -99,6 +99,21 @@ class _StopSignals:
     def __exit__(self, *exc) -> None:
         for sig, handler in self._old.items():
             signal.signal(sig, handler)
+
+
+def run_phases_of(loaded) -> tuple[list, dict] | None:
+    """(phases, recordings) of a plan with an operation program or a replay
+    (drillsim.program, drillsim.replay); None for one mode. Reading a replay log may
+    raise FieldDataError (exit code 2)."""
+    plan = loaded.plan
+    if plan.operation.program is not None:
+        return program_phases(plan), {}
+    if plan.operation.replay is not None:
+        from drillsim.replay import read_replay, recorded_channels, replay_phases
+
+        log = read_replay(plan, loaded.base_dir)
+        return replay_phases(plan, log), recorded_channels(log)
+    return None
 
 
 def prepare(loaded) -> Model:
