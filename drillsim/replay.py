@@ -1,8 +1,10 @@
 """Replay: recorded surface channels against time drive the set points of a run.
 
-`operation.replay: {file, columns, max_gap}` names a CSV (or LAS) log read with the
+`operation.replay: {file, columns, max_gap}` names a CSV or LAS log read with the
 conventions of every drillsim table (drillsim.fieldfile: '#' comments, the delimiter,
-file lines) and of tune-friction's field data: a column named ``<channel>_<unit>``
+file lines; a LAS file's rows are numbered from its ~A section, its curve units used,
+a few common mnemonics known: LAS_MNEMONICS) and of tune-friction's field data: a
+column named ``<channel>_<unit>``
 carries its unit (``time_s``, ``surface_rpm``, ``block_position_m``, ``flow_rate_gpm``,
 ``wob_setpoint_kN``, ``hookload_kN``, ``surface_torque_kNm``), any other header is mapped
 with ``columns: {channel: "HEADER[:UNIT]"}`` (tune-friction's ``--column``).
@@ -37,7 +39,7 @@ import numpy as np
 
 from drillsim.config.schema import MODES, WellPlan
 from drillsim.errors import FieldDataError
-from drillsim.fieldfile import TableFileError, column, read_table, split_unit_suffix
+from drillsim.fieldfile import Table, TableFileError, column, read_table, split_unit_suffix
 from drillsim.paths import resolve_relative
 from drillsim.program import ProgramPhase
 
@@ -100,6 +102,36 @@ def _factor(unit: str, kind: str, where: str) -> float:
                              ) from None
 
 
+# common LAS mnemonics of the channels (upper case); the unit is the curve's
+LAS_MNEMONICS = {"TIME": "time", "ETIM": "time", "RPM": "surface_rpm", "SRPM": "surface_rpm",
+                 "RPMA": "surface_rpm", "BPOS": "block_position", "BLKPOS": "block_position",
+                 "HKLD": "hookload", "HKLA": "hookload", "TQA": "surface_torque",
+                 "TORQ": "surface_torque", "STOR": "surface_torque", "MFIA": "flow_rate",
+                 "FLWI": "flow_rate", "FLOW": "flow_rate"}
+
+
+def _las_table(path: Path) -> tuple[Table, dict[str, str]]:
+    """A LAS log as the rows of a table (curve mnemonics as headers, rows numbered from
+    the ~A section) and the unit of each curve."""
+    if not path.is_file():
+        raise FieldDataError(f"replay file not found: {path}")
+    import lasio
+
+    try:
+        las = lasio.read(str(path), ignore_header_errors=False)
+    except Exception as exc:  # lasio raises many types for malformed files
+        raise FieldDataError(f"{path} cannot be read as LAS: {type(exc).__name__}: {exc}"
+                             ) from None
+    curves = list(las.curves)
+    if not curves:
+        raise FieldDataError(f"{path}: the LAS file has no curves (~C section empty)")
+    header = [c.mnemonic for c in curves]
+    columns = [np.asarray(c.data) for c in curves]
+    rows = [(r + 1, [str(col[r]) for col in columns]) for r in range(len(columns[0]))]
+    units = {c.mnemonic: (c.unit or "").strip() for c in curves if (c.unit or "").strip()}
+    return Table(path, 1, header, rows), units
+
+
 def _column_maps(columns: dict[str, str], path: Path) -> dict[str, tuple[str, str | None]]:
     """channel -> (header, unit or None) of `operation.replay.columns`."""
     maps = {}
@@ -116,13 +148,14 @@ def read_replay(plan: WellPlan, base_dir: Path | str | None) -> ReplayLog:
     """Read and check the log of `plan.operation.replay`."""
     replay = plan.operation.replay
     path = resolve_relative(replay.file, base_dir) if base_dir is not None else Path(replay.file)
+    curve_units: dict[str, str] = {}
     if path.suffix.lower() == ".las":
-        raise FieldDataError(f"{path}: LAS replay logs are not read yet; export the log as CSV "
-                             "(time_s, surface_rpm, block_position_m, ...)")
-    try:
-        table = read_table(path)
-    except TableFileError as exc:
-        raise FieldDataError(exc.message(READ_MESSAGES)) from None
+        table, curve_units = _las_table(path)
+    else:
+        try:
+            table = read_table(path)
+        except TableFileError as exc:
+            raise FieldDataError(exc.message(READ_MESSAGES)) from None
     if table.empty or not table.rows:
         raise FieldDataError(f"{path} holds no rows: expected a header and rows of time_s, "
                              "surface_rpm, block_position_m, ...")
@@ -138,18 +171,21 @@ def read_replay(plan: WellPlan, base_dir: Path | str | None) -> ReplayLog:
         if unit is None:
             split = split_unit_suffix(table.header[index], CHANNELS)
             unit = split[1] if split is not None and split[0] == channel else None
-        found[channel] = (index, unit)
+        found[channel] = (index, unit or curve_units.get(table.header[index]))
     mapped = {index for index, _ in found.values()}
     for index, header in enumerate(table.header):
         if index in mapped:
             continue
         split = split_unit_suffix(header, CHANNELS)
+        if split is None and header.upper() in LAS_MNEMONICS:
+            split = (LAS_MNEMONICS[header.upper()], None)
         if split is None:
             raise FieldDataError(
                 f"{path} line {table.header_line}: unknown column {header!r}; a replay log "
                 "has the channels " + ", ".join(CHANNELS) + " (with a unit suffix, e.g. "
                 "time_s), or map a column with operation.replay.columns")
         channel, unit = split
+        unit = unit or curve_units.get(header)
         if channel in found:
             raise FieldDataError(f"{path} line {table.header_line}: two columns give "
                                  f"{channel}; keep one")

@@ -113,3 +113,34 @@ def test_max_gap_is_the_plans(tmp_path):
     log.write_text("time_s,surface_rpm\n0,0\n1,10\n5,20\n")
     with pytest.raises(FieldDataError, match="more than operation.replay.max_gap \\(2 s\\)"):
         run(load(_replay_plan(log, max_gap=2), tmp_path), tmp_path / "x.h5")
+
+
+LAS = """~Version
+ VERS.   2.0 :
+ WRAP.   NO  :
+~Well
+ NULL.  -999.25 :
+~Curve
+ TIME.s      : elapsed time
+ RPM .rpm    : rotary speed
+ BPOS.m      : block height
+ HKLD.kN     : hookload
+~A
+ 0.0  0.0  0.0  370
+ 0.5  20   0.0  371
+ 1.0  40   -0.01  372
+"""
+
+
+def test_a_las_log_is_read_with_its_curve_units(tmp_path):
+    from drillsim.replay import read_replay
+
+    log_file = tmp_path / "log.las"
+    log_file.write_text(LAS)
+    log = read_replay(load(_replay_plan(log_file), tmp_path).plan, tmp_path)
+    assert list(log.time) == [0.0, 0.5, 1.0]
+    assert list(log.values["surface_rpm"]) == [0.0, 20.0, 40.0]
+    assert list(log.values["hookload"]) == [370e3, 371e3, 372e3]
+    log_file.write_text(LAS.replace(" 1.0  40", " 0.5  40"))
+    with pytest.raises(FieldDataError, match="line 3: time 0.5 s does not increase"):
+        read_replay(load(_replay_plan(log_file), tmp_path).plan, tmp_path)
