@@ -76,5 +76,6 @@ def _shade_phases(ax, phases: list[dict], t_end: float, label: bool) -> None:
         if k % 2 == 1:
             ax.axvspan(start, end, color="0.9", zorder=0, lw=0)
         if label:
-            ax.text(0.5 * (start + end), 1.0, str(phase["name"]), transform=ax.get_xaxis_transform(),
-                    ha="center", va="bottom", fontsize=7, clip_on=False)
+            ax.text(0.5 * (start + end), 1.0, str(phase["name"]),
+                    transform=ax.get_xaxis_transform(), ha="center", va="bottom", fontsize=7,
+                    clip_on=False)

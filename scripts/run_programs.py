@@ -80,7 +80,8 @@ def drill_off(out: Path) -> str:
                "m/h per kN")
     _drill_off_figure(rows, DOCS / "programs_drill_off.png")
     table = ["| phase | WOB set point (kN) | surface WOB (kN) | bit WOB (kN) | ROP (m/h) | "
-             "TOB (kN m) | bit rpm | MSE (MPa) | severity |", "|---|---|---|---|---|---|---|---|---|"]
+             "TOB (kN m) | bit rpm | MSE (MPa) | severity |",
+             "|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         table.append(f"| {r[0]} | {r[1] / 1e3:.0f} | {r[2] / 1e3:.1f} | {r[3] / 1e3:.1f} | "
                      f"{r[4] * 3600:.2f} | {r[5] / 1e3:.2f} | {r[6]:.1f} | {r[7] / 1e6:.0f} | "
