@@ -54,12 +54,15 @@ def ramped(previous, target, ramp):
 @kernel
 def phase_ramp(t, SP):
     """Progress 0 -> 1 of the current set-point change of a program: r(t - t_0) over
-    T = SP_PHASE_RAMP, smooth (3 s^2 - 2 s^3) or linear (replay). A run of one mode has
-    t_0 = 0 and T = the start-up ramp, so r is the start-up ramp."""
-    tau = t - SP[SP_PHASE_T0]
+    T = SP_PHASE_RAMP (SP_RAMP, the start-up ramp, in the first phase, t_0 = 0), smooth
+    (3 s^2 - 2 s^3) or linear (replay). A run of one mode is its first phase: r is the
+    start-up ramp."""
+    t0 = SP[SP_PHASE_T0]
+    # the first phase (t_0 = 0) changes over the start-up ramp
+    ramp_time = SP[SP_PHASE_RAMP] if t0 > 0.0 else SP[SP_RAMP]
     if SP[SP_RAMP_SHAPE] == RAMP_LINEAR:
-        return linear_ramp(tau, SP[SP_PHASE_RAMP])
-    return smooth_ramp(tau, SP[SP_PHASE_RAMP])
+        return linear_ramp(t - t0, ramp_time)
+    return smooth_ramp(t - t0, ramp_time)
 
 
 @kernel

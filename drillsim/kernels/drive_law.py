@@ -33,6 +33,7 @@ from drillsim.layout import (
     SP_OMEGA_SET,
     SP_PHASE_RAMP,
     SP_PHASE_T0,
+    SP_RAMP,
     SP_RAMP_SHAPE,
     SP_TD_FBASE,
     SP_TD_KI,
@@ -67,8 +68,9 @@ def smooth_ramp_rate(t, ramp_time):
 @kernel
 def phase_ramp_rate(t, SP):
     """d/dt of `boundaries.phase_ramp` (1/s)."""
-    tau = t - SP[SP_PHASE_T0]
-    ramp_time = SP[SP_PHASE_RAMP]
+    t0 = SP[SP_PHASE_T0]
+    tau = t - t0
+    ramp_time = SP[SP_PHASE_RAMP] if t0 > 0.0 else SP[SP_RAMP]
     if SP[SP_RAMP_SHAPE] == RAMP_LINEAR:
         if ramp_time <= 0.0 or tau >= ramp_time or tau <= 0.0:
             return 0.0

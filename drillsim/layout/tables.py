@@ -160,8 +160,8 @@ SCALARS = _table("Scalar parameters", "SP[k]", "N_SP", [
     ("SP_DT_GAMMA", "1", "detournay: bit geometry factor"),
     ("SP_DT_OMEGA_S", "rad/s", "detournay: sign regularisation speed"),
     ("SP_PHASE_T0", "s", "program: start of the current set-point change (0: the start-up)"),
-    ("SP_PHASE_RAMP", "s", "program: duration of the current set-point change (first "
-                           "phase: the start-up ramp)"),
+    ("SP_PHASE_RAMP", "s", "program: duration of the current set-point change after the "
+                           "first phase (which takes SP_RAMP)"),
     ("SP_OMEGA_PREV", "rad/s", "program: quill speed set point before the current change"),
     ("SP_BLOCK_SPEED_PREV", "m/s", "program: block velocity before the current change"),
     ("SP_RAMP_SHAPE", "-", "program: shape of the set-point change: RAMP_SMOOTH, "
