@@ -271,16 +271,17 @@ def run(plan: PlanLike, output: Path | str, overrides: Sequence[str] | None = No
 
 
 def summary(run_file: Path | str, start: float | str | None = None,
-            end: float | str | None = None) -> dict:
+            end: float | str | None = None, *, phase: int | str | None = None) -> dict:
     """Key metrics of a run file over [start, end] (default: the second half), SI units
     (PRODUCT.md "Summary metrics"), with the metrics of the run's mode and a `units` map
-    of every key; `start`/`end` in s or with units ('30 s'). RunFileError (exit code 2)
-    for a file that is not a drillsim run or is damaged, ConfigError (2) for a bad
-    window."""
+    of every key; `start`/`end` in s or with units ('30 s'); `phase` (from 1, or its
+    name) takes the second half of that phase of a program. RunFileError (exit code 2)
+    for a file that is not a drillsim run, is damaged or has no such phase, ConfigError
+    (2) for a bad window."""
     from drillsim.summary import RunFileError, summarize
 
     try:
-        return summarize(run_file, start, end)
+        return summarize(run_file, start, end, phase=phase)
     except DrillsimError:
         raise
     except (OSError, RuntimeError, KeyError, ValueError, TypeError) as exc:

@@ -122,6 +122,9 @@ class RunWriter:
     # append, written to /state when the file's samples reach it
     pending_state: tuple | None = None
     identity: tuple[int, int] | None = None  # (device, inode) of the file it created
+    # extra per-sample series (name, units, description, dtype), given at creation and
+    # appended by name: a program's phase and set points, replayed recordings
+    series: tuple = ()
 
     # left free on the disk after every write, for the closing attributes (the error,
     # the energy audit) and the metadata a write adds
@@ -130,13 +133,14 @@ class RunWriter:
     @classmethod
     def create(cls, path: Path, md_nodes: np.ndarray, config_yaml: str, resolved: dict,
                settings: dict, motor: bool, agitator: bool, every: int = 1,
-               precision: str = "float64") -> RunWriter:
+               precision: str = "float64", series: tuple = ()) -> RunWriter:
         # the layout is written under a temporary name and renamed into place when it is
         # complete: a process killed meanwhile leaves no half-made file at `path`
         path = Path(path)
         # created exclusively (O_EXCL | O_NOFOLLOW) under a random name
         part = output_guard.create_exclusive(path.parent, f".{path.name}.", ".part")
-        writer = cls(part, len(md_nodes), motor, agitator, every=every, precision=precision)
+        writer = cls(part, len(md_nodes), motor, agitator, every=every, precision=precision,
+                     series=tuple(series))
         try:
             writer._create_layout(md_nodes, config_yaml, resolved, settings)
             writer.identity = output_guard.identity_of(part)  # a rename keeps it
@@ -158,8 +162,9 @@ class RunWriter:
 
     def _groups(self) -> tuple[str, ...]:
         """The groups of full-rate time series."""
+        extra = tuple(dict.fromkeys(name.split("/")[0] for name, *_ in self.series))
         return FULL_RATE_GROUPS + (("motor",) if self.motor else ()) + (
-            ("agitator",) if self.agitator else ())
+            ("agitator",) if self.agitator else ()) + extra
 
     def _channel_dtype(self, name: str) -> str:
         return "f8" if name in FLOAT64_ALWAYS else PRECISIONS[self.precision]
@@ -202,6 +207,8 @@ class RunWriter:
             self._describe(ds, units, desc)
             ds.dims[0].attach_scale(string_time)
             ds.dims[1].attach_scale(md)
+        for name, units, desc, dtype in self.series:
+            self._create(f, name, units, desc, dtype=dtype)
         f.close()
 
     @staticmethod
@@ -224,10 +231,10 @@ class RunWriter:
             channels += AGITATOR_CHANNELS
         return channels
 
-    def _create(self, f, name, units, desc):
+    def _create(self, f, name, units, desc, dtype=None):
         """A full-rate time series, attached to the `time` scale of its group."""
         ds = f.create_dataset(name, shape=(0,), maxshape=(None,), chunks=(self.block,),
-                              dtype=self._channel_dtype(name), **COMPRESSION)
+                              dtype=dtype or self._channel_dtype(name), **COMPRESSION)
         self._describe(ds, units, desc)
         ds.dims[0].attach_scale(f[f"{name.split('/')[0]}/time"])
 
@@ -238,13 +245,14 @@ class RunWriter:
 
     def append(self, time: np.ndarray, out: np.ndarray, onode: np.ndarray,
                energy: np.ndarray, mech: np.ndarray, bit_depth: np.ndarray,
-               state: dict | None = None) -> None:
+               state: dict | None = None, series: dict | None = None) -> None:
         """Take a chunk of samples; write every block it completes. `state`
         (drillsim.continuation.write_state's arguments: carried, ident, references) is the
         solver state at the chunk's last sample: it rewrites the /state group when the
         file's samples reach that sample (the run loop ends its chunks on block
         boundaries, so every block written carries its state), so the file can be
-        continued from its last sample."""
+        continued from its last sample. `series` holds the values of the writer's extra
+        series at these samples."""
         m = len(time)
         if m == 0:
             return
@@ -263,6 +271,8 @@ class RunWriter:
         values["string/time"] = time[along]
         for name, ch, _, _ in NODE_CHANNELS:
             values[name] = onode[ch, :m, :][along]
+        for name, *_ in self.series:
+            values[name] = series[name][:m]
         for name, value in values.items():
             # a copy: the solver reuses its buffers for the next chunk
             self.pending.setdefault(name, []).append(np.array(value))
@@ -312,7 +322,7 @@ class RunWriter:
                                     str(self.path))
         # bounded by the raw bytes of the samples (compressed, they take less)
         scalar_bytes = 8 * (len(self._scalar_channels()) + len(ENERGY_CHANNELS) + 2
-                            + len(self._groups()))  # + time, depth and the group times
+                            + len(self._groups()) + len(self.series))  # + time, depth and the group times
         string_row = 8 + self.n_nodes * sum(
             1 if name.endswith("stuck") else 4 for name, *_ in NODE_CHANNELS)
         string_new = self.string_rows(end) - self.string_rows(start)

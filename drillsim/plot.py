@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 
 from drillsim.errors import OutputError
-from drillsim.summary import RunFileError, open_run
+from drillsim.summary import RunFileError, open_run, run_phases
 from drillsim.units import RAD_S_TO_RPM
 
 # (dataset, factor to the plotted unit, axis label, set point key of SetPoints)
@@ -93,6 +93,8 @@ def _set_points(f) -> SetPoints:
         return SetPoints()
     scalars = resolved.get("scalars", {})
     mode = str(resolved.get("mode", "unknown mode"))
+    if resolved.get("program"):  # set points change by phase: named by the shading
+        return SetPoints(mode=f"program of {len(resolved['program'])} phases")
     points = SetPoints(mode=mode)
     if "SP_OMEGA_SET" in scalars and mode != "sliding":
         points.surface_rpm = round(scalars["SP_OMEGA_SET"] * RAD_S_TO_RPM, 6)
@@ -201,8 +203,28 @@ def is_empty(values: np.ndarray) -> bool:
 
 
 def shade_phases(axes: list, window: tuple[float, float], run_file: Path) -> None:
-    """The phases of a program (operation.program) behind the time panels: nothing to
-    shade until run files carry their phases (PRODUCT.md /operation/phase)."""
+    """The phases of a program (operation.program, operation.replay) behind the time
+    panels: every other phase shaded, each named above the top row (a one-mode run has
+    no /operation/phase and is left as it is)."""
+    f = open_run(Path(run_file))
+    with f:
+        if "operation/phase" not in f:
+            return
+        params = json.loads(f.attrs.get("resolved_parameters", "{}"))
+        t = f["time"]
+        phases = run_phases(f, params, float(t[0]), float(t[-1]))
+    t0, t1 = window
+    for k, phase in enumerate(phases):
+        start, end = max(float(phase["start"]), t0), min(float(phase["end"]), t1)
+        if start >= end:
+            continue
+        for row, ax in enumerate(axes):
+            if k % 2 == 1:
+                ax.axvspan(start, end, color="0.9", zorder=0, lw=0)
+            if row < 2:  # the top row names them
+                ax.text(0.5 * (start + end), 1.0, str(phase["name"]),
+                        transform=ax.get_xaxis_transform(), ha="center", va="bottom",
+                        fontsize=7, clip_on=False)
 
 
 TIME_AXES_HOOKS: list[TimeAxesHook] = [shade_phases]

@@ -35,6 +35,14 @@ from drillsim.output import string_every as output_string_every
 from drillsim.output_guard import WriterLock
 from drillsim.params import build_bundle
 from drillsim.plausibility import warn_absurd
+from drillsim.program import (
+    ProgramRunner,
+    check_phases,
+    phase_plan,
+    prepare_program,
+    program_duration,
+    program_phases,
+)
 from drillsim.solvers.fixed import Chunk, FixedStepSolver
 from drillsim.stability import choose_step, model_step_limit, step_budget_problem
 from drillsim.trajectory import trajectory_from_config
@@ -102,12 +110,35 @@ class _StopSignals:
             signal.signal(sig, handler)
 
 
+def run_phases_of(loaded) -> tuple[list, dict] | None:
+    """(phases, recordings) of a plan with an operation program or a replay
+    (drillsim.program, drillsim.replay); None for one mode. Reading a replay log may
+    raise FieldDataError (exit code 2)."""
+    plan = loaded.plan
+    if plan.operation.program is not None:
+        return program_phases(plan), {}
+    if plan.operation.replay is not None:
+        from drillsim.replay import read_replay, recorded_channels, replay_phases
+
+        log = read_replay(plan, loaded.base_dir)
+        return replay_phases(plan, log), recorded_channels(log)
+    return None
+
+
 def prepare(loaded) -> Model:
     """Trajectory, bundle and kernel arrays of a loaded plan."""
     plan = loaded.plan
     try:
         trajectory = trajectory_from_config(plan.trajectory, loaded.base_dir)
         bundle = build_bundle(plan, trajectory)
+        found = run_phases_of(loaded)
+        if found is not None:  # a program or a replay: built as its first phase
+            phases = found[0]
+            model = build_model(phase_plan(plan, phases[0]), trajectory, bundle,
+                                base_dir=loaded.base_dir)
+            check_phases(plan, phases)
+            prepare_program(model, plan, phases)
+            return model
         return build_model(plan, trajectory, bundle, base_dir=loaded.base_dir)
     except ConfigError as exc:
         raise loaded.annotate(exc) from None
@@ -228,9 +259,24 @@ def _run(loaded, output: Path, progress, duration, stop: _StopSignals,
     if hasattr(solver, "stop_flag"):  # the fixed-step loop stops inside a chunk too
         stop.flags.append(solver.stop_flag)
     plan = model.plan
-    duration = float(duration if duration is not None else plan.simulation.duration)
+    found = run_phases_of(loaded)
+    program = found is not None
+    if program and solver.name != "fixed":
+        raise loaded.annotate(ConfigError([Problem(
+            "simulation.integrator.method", "an operation program runs with the fixed-step "
+            "integrator (method: fixed); LSODA cannot take its set-point changes yet")]))
+    if program and saved is not None:
+        raise ConfigError([Problem(
+            "--initial-state", "an operation program or replay starts at t = 0 from its "
+            "own start-up; continue a run with a one-mode plan, or put the spin-up into "
+            "the program as its first phase")], str(loaded.path))
+    if duration is None:
+        duration = program_duration(loaded.plan, found[0]) if program else plan.simulation.duration
+    duration = float(duration)
     interval = solver.sample_interval
     n_total = int(round(duration / interval))
+    runner = (ProgramRunner(model, found[0], interval, n_total, recorded=found[1])
+              if program else None)
     settings = {
         "method": solver.name,
         "dt": getattr(solver, "dt", None),
@@ -247,6 +293,8 @@ def _run(loaded, output: Path, progress, duration, stop: _StopSignals,
     resolved = model.resolved_parameters()
     resolved["integrator"] = settings
     resolved["static_torque_drag"] = static_torque_drag(model)
+    if runner is not None:
+        resolved["program"] = runner.describe()
     # the first calls compile the kernels (seconds, more on a cold cache): done before the
     # output file exists, so that a signal meanwhile ends the run without leaving a file
     stop.check()
@@ -258,7 +306,8 @@ def _run(loaded, output: Path, progress, duration, stop: _StopSignals,
         writer = RunWriter.create(output, model.bundle.md_node, loaded.text, resolved, settings,
                                   motor=model.motor, agitator=model.agitator_node >= 0,
                                   every=string_every,
-                                  precision=plan.simulation.output.precision)
+                                  precision=plan.simulation.output.precision,
+                                  series=runner.series() if runner is not None else ())
     except OSError as exc:
         raise OutputError(f"cannot create {output}: {exc}") from None
 
@@ -279,8 +328,11 @@ def _run(loaded, output: Path, progress, duration, stop: _StopSignals,
         # the state of the last sample, for a continuation (none after a failed chunk)
         state = (dict(carried=solver.carried_state(), ident=identity, references=references)
                  if chunk.status == 0 else None)
+        # a program's phase and set points (and a replay's recordings) at these samples
+        series = (runner.channels(np.rint(chunk.time / interval).astype(np.int64))
+                  if runner is not None else None)
         writer.append(chunk.time, chunk.out, chunk.onode, chunk.energy, chunk.energy[:, -1],
-                      bit_depth, state)
+                      bit_depth, state, series)
 
     mech0 = float(first.energy[0, -1]) if saved is None else references["mech0"]
     wall0 = _time.perf_counter()
@@ -299,6 +351,8 @@ def _run(loaded, output: Path, progress, duration, stop: _StopSignals,
             # into /state with it (chunk ends change no result)
             boundary = (writer.rows // writer.block + 1) * writer.block
             m = min(m, boundary - writer.rows)
+            if runner is not None:  # a chunk ends on the boundary of its phase
+                m = min(m, runner.samples_left(done) or m)
             t_chunk = _time.perf_counter()
             chunk = solver.run_chunk(m)
             computed = _time.perf_counter() - t_chunk
@@ -306,6 +360,8 @@ def _run(loaded, output: Path, progress, duration, stop: _StopSignals,
             done += len(chunk.time)
             if len(chunk.time):
                 last_energy = chunk.energy[-1]
+                if runner is not None and chunk.status == 0:
+                    runner.advance_if_due(done, solver, float(chunk.out[L.O_SURF_TORQUE, -1]))
             if chunk.status == 2:  # the stop flag: a signal came inside the chunk
                 break
             if chunk.status != 0:

@@ -45,6 +45,10 @@ UNITS = {
     "static_trip_drag": "N", "drag_ratio": "1",
     # off-bottom rotation
     "static_off_bottom_torque": "N m", "torque_ratio": "1",
+    # programs and replays
+    "phase": "-", "phases": "-",
+    "hookload_residual_rms": "N", "hookload_residual_mean": "N",
+    "surface_torque_residual_rms": "N m", "surface_torque_residual_mean": "N m",
 }
 MODE_KEYS = {
     "drilling": ("mse",),
@@ -154,15 +158,23 @@ def _off_bottom_metrics(torque, params: dict) -> dict:
 
 
 def summarize(path: Path | str, start: float | str | None = None,
-              end: float | str | None = None) -> dict:
+              end: float | str | None = None, phase: int | str | None = None) -> dict:
     """Metrics over [start, end] (default: the last half of the run), SI units; start
     and end in s or as times with units ("30 s"). The keys of PRODUCT.md, `mode`, the
-    keys of the mode (MODE_KEYS), `error` and the `units` map of every key."""
+    keys of the mode (MODE_KEYS), `error` and the `units` map of every key.
+
+    `phase` (a number from 1, or a phase's name) takes the second half of that phase of
+    an operation program instead, like the default window of a whole run, with the
+    metrics of that phase's mode. A run of a program also lists the metrics of every
+    phase under "phases"; a replay with recorded hookload or surface torque gives the
+    residuals (simulated - recorded)."""
     path = Path(path)
     start = window_bound(start, "--from")
     end = window_bound(end, "--to")
     if start is not None and end is not None and end <= start:
         raise ConfigError([Problem("--to", f"{end:g} s must be after --from ({start:g} s)")])
+    if phase is not None and (start is not None or end is not None):
+        raise ConfigError([Problem("--phase", "give --phase or --from/--to, not both")])
     f = open_run(path)
     with f:
         if "time" not in f or "bit/weight_on_bit" not in f:
@@ -171,74 +183,149 @@ def summarize(path: Path | str, start: float | str | None = None,
         if t.size == 0:
             raise RunFileError(f"{path} holds no samples")
         t_end = float(t[-1])
-        # the second half of the file's span (a continued run starts at its initial time)
-        t0 = (float(t[0]) + 0.5 * (t_end - float(t[0]))) if start is None else float(start)
-        sel = t >= t0 - 1e-12
-        if end is not None:
-            sel &= t <= end + 1e-12
-        if not sel.any():
-            if t0 > t_end:
-                raise RunFileError(f"--from {t0} is after the end of the run ({t_end:.3f} s)")
-            raise RunFileError(f"no sample between --from {t0:g} s and --to {end:g} s "
-                               f"(the run holds {float(t[0]):g} - {t_end:.3f} s)")
-        t1 = float(t[sel][-1])
-
-        def get(name):
-            return f[name][:][sel].astype(float)  # float32 files too, in float64
-
-        wob = get("bit/weight_on_bit")
-        tob = get("bit/torque_on_bit")
-        omega = get("bit/angular_velocity")
-        rop = get("bit/rate_of_penetration")
-        contact = get("bit/in_contact")
-        hookload = get("surface/hookload")
-        torque = get("surface/torque")
         params = json.loads(f.attrs.get("resolved_parameters", "{}"))
-        hl_zero = float(params.get("off_bottom_hookload", np.nan))
-        on_bottom = params.get("bit_model", "off_bottom") != "off_bottom"
-        surface_wob = hl_zero - hookload
-        # the bit counts as stuck below the speed of its friction law's peak: on the
-        # rising (static) branch (yigit: 1/sqrt(b3) = 0.43 rad/s)
-        stuck_speed = float(params.get("bit_stuck_speed", STUCK_SPEED))
-        mean_speed = float(np.mean(omega))
-        severity = (float(np.max(omega) - np.min(omega)) / (2.0 * abs(mean_speed))
-                    if abs(mean_speed) > 1e-9 else math.inf)
-        wob_mean = float(np.mean(wob))
-        surface_wob_mean = float(np.mean(surface_wob))
-        ratio = wob_mean / surface_wob_mean if abs(surface_wob_mean) > 1e-6 else math.nan
-        audit = json.loads(f.attrs.get("energy_audit", "{}"))
-        warnings = json.loads(f.attrs.get("warnings", "[]"))
-        mode = params.get("mode")
-        result = {
-            "from": t0,
-            "to": t1 if end is not None else t_end,
-            "mode": mode,
-            "wob_mean": wob_mean,
-            "wob_std": float(np.std(wob)),
-            "tob_mean": float(np.mean(tob)),
-            "rop_mean": float(np.mean(rop)),
-            "hookload_mean": float(np.mean(hookload)),
-            "surface_torque_mean": float(np.mean(torque)),
-            "bit_rpm_mean": mean_speed / RPM_TO_RAD_S,
-            "bit_rpm_min": float(np.min(omega)) / RPM_TO_RAD_S,
-            "bit_rpm_max": float(np.max(omega)) / RPM_TO_RAD_S,
-            "stick_slip_severity": _finite_or_none(severity),
-            "bit_stuck_fraction": float(np.mean(np.abs(omega) < stuck_speed)),
-            "bounce_fraction": float(np.mean(contact < 0.5)) if on_bottom else 0.0,
-            "surface_wob_mean": surface_wob_mean,
-            "weight_transfer_ratio": _finite_or_none(ratio),
-            "wall_time_s": float(f.attrs.get("wall_time_s", math.nan)),
-            "realtime_factor": float(f.attrs.get("realtime_factor", math.nan)),
-            "complete": bool(f.attrs.get("complete", False)),
-            "energy_relative_residual": audit.get("relative_residual"),
-            "warnings": warnings,
-            "error": f.attrs.get("error") or None,
-        }
-        if mode in TRIPS:
-            result.update(_trip_metrics(f, sel, t, hookload, params))
-        elif mode in ON_BOTTOM:
-            result.update(_drilling_metrics(wob, tob, omega, rop, params))
-        elif mode == "rotating_off_bottom":
-            result.update(_off_bottom_metrics(torque, params))
-    result["units"] = {key: UNITS[key] for key in result}
+        phases = run_phases(f, params, float(t[0]), t_end)
+        chosen = None
+        if phase is not None:
+            chosen = find_phase(phases, phase, path)
+            t0, t1 = phase_window(chosen, t_end)
+            result = _window(f, path, t, t0, t1, chosen.get("mode"), params)
+            result["phase"] = chosen
+        else:
+            # the second half of the file's span (a continued run starts at its initial time)
+            t0 = (float(t[0]) + 0.5 * (t_end - float(t[0]))) if start is None else float(start)
+            result = _window(f, path, t, t0, end, params.get("mode"), params)
+        if len(phases) > 1 or "operation/phase" in f:
+            per_phase = []
+            for entry in phases:
+                a, b = phase_window(entry, t_end)
+                if a > t_end:
+                    break  # the run ended before this phase (interrupted)
+                metrics = _window(f, path, t, a, b, entry.get("mode"), params)
+                per_phase.append({**entry, "metrics": metrics})
+            result["phases"] = per_phase
+    keys = set(result) | {k for entry in result.get("phases", []) for k in entry["metrics"]}
+    result["units"] = {key: UNITS[key] for key in sorted(keys, key=list(UNITS).index)}
+    for entry in result.get("phases", []):
+        entry["metrics"]["units"] = {key: UNITS[key] for key in entry["metrics"]}
     return result
+
+
+def run_phases(f: h5py.File, params: dict, t_start: float, t_end: float) -> list[dict]:
+    """The phases of the run as its file records them (one phase for a one-mode run)."""
+    program = params.get("program")
+    if program:
+        return program
+    return [{"number": 1, "name": params.get("mode", "run"), "mode": params.get("mode"),
+             "start": t_start, "end": t_end}]
+
+def find_phase(phases: list[dict], key: int | str, path: Path) -> dict:
+    """The phase numbered `key` (from 1) or named `key`; RunFileError listing them."""
+    names = ", ".join(f"{p['number']} ({p['name']})" for p in phases)
+    text = str(key).strip()
+    if text.isdigit():
+        number = int(text)
+        for entry in phases:
+            if entry["number"] == number:
+                return entry
+        raise RunFileError(f"--phase {text}: {path} has phases {names}")
+    for entry in phases:
+        if entry["name"] == text:
+            return entry
+    raise RunFileError(f"--phase {text!r}: no phase of that name in {path}; its phases are "
+                       f"{names}")
+
+
+def phase_window(entry: dict, t_end: float) -> tuple[float, float]:
+    """The second half of a phase, [start + (end - start) / 2, end], cut at the run's end."""
+    a, b = float(entry["start"]), min(float(entry["end"]), t_end)
+    return a + 0.5 * (b - a), b
+
+
+def _residuals(f: h5py.File, sel: np.ndarray) -> dict:
+    """RMS and mean of simulated - recorded for each replayed recording (/field/...)."""
+    out = {}
+    for name, simulated in (("hookload", "surface/hookload"),
+                            ("surface_torque", "surface/torque")):
+        if f"field/{name}" not in f:
+            continue
+        diff = (f[simulated][:][sel].astype(float)
+                - f[f"field/{name}"][:][sel].astype(float))
+        diff = diff[np.isfinite(diff)]
+        out[f"{name}_residual_rms"] = float(np.sqrt(np.mean(diff ** 2))) if diff.size else None
+        out[f"{name}_residual_mean"] = float(np.mean(diff)) if diff.size else None
+    return out
+
+
+def _window(f: h5py.File, path: Path, t: np.ndarray, t0: float, end: float | None,
+            mode: str | None, params: dict) -> dict:
+    """The metrics of the samples with t0 <= t <= end (end None: to the end of the run),
+    with the metrics of `mode` (MODE_KEYS)."""
+    t_end = float(t[-1])
+    sel = t >= t0 - 1e-12
+    if end is not None:
+        sel &= t <= end + 1e-12
+    if not sel.any():
+        if t0 > t_end:
+            raise RunFileError(f"--from {t0} is after the end of the run ({t_end:.3f} s)")
+        raise RunFileError(f"no sample between --from {t0:g} s and --to {end:g} s "
+                           f"(the run holds {float(t[0]):g} - {t_end:.3f} s)")
+
+    def get(name):
+        return f[name][:][sel].astype(float)  # float32 files too, in float64
+
+    wob = get("bit/weight_on_bit")
+    tob = get("bit/torque_on_bit")
+    omega = get("bit/angular_velocity")
+    rop = get("bit/rate_of_penetration")
+    contact = get("bit/in_contact")
+    hookload = get("surface/hookload")
+    torque = get("surface/torque")
+    hl_zero = float(params.get("off_bottom_hookload", np.nan))
+    on_bottom = params.get("bit_model", "off_bottom") != "off_bottom"
+    surface_wob = hl_zero - hookload
+    # the bit counts as stuck below the speed of its friction law's peak: on the
+    # rising (static) branch (yigit: 1/sqrt(b3) = 0.43 rad/s)
+    stuck_speed = float(params.get("bit_stuck_speed", STUCK_SPEED))
+    mean_speed = float(np.mean(omega))
+    severity = (float(np.max(omega) - np.min(omega)) / (2.0 * abs(mean_speed))
+                if abs(mean_speed) > 1e-9 else math.inf)
+    wob_mean = float(np.mean(wob))
+    surface_wob_mean = float(np.mean(surface_wob))
+    ratio = wob_mean / surface_wob_mean if abs(surface_wob_mean) > 1e-6 else math.nan
+    audit = json.loads(f.attrs.get("energy_audit", "{}"))
+    warnings = json.loads(f.attrs.get("warnings", "[]"))
+    result = {
+        "from": t0,
+        "to": min(float(end), t_end) if end is not None else t_end,
+        "mode": mode,
+        "wob_mean": wob_mean,
+        "wob_std": float(np.std(wob)),
+        "tob_mean": float(np.mean(tob)),
+        "rop_mean": float(np.mean(rop)),
+        "hookload_mean": float(np.mean(hookload)),
+        "surface_torque_mean": float(np.mean(torque)),
+        "bit_rpm_mean": mean_speed / RPM_TO_RAD_S,
+        "bit_rpm_min": float(np.min(omega)) / RPM_TO_RAD_S,
+        "bit_rpm_max": float(np.max(omega)) / RPM_TO_RAD_S,
+        "stick_slip_severity": _finite_or_none(severity),
+        "bit_stuck_fraction": float(np.mean(np.abs(omega) < stuck_speed)),
+        "bounce_fraction": float(np.mean(contact < 0.5)) if on_bottom else 0.0,
+        "surface_wob_mean": surface_wob_mean,
+        "weight_transfer_ratio": _finite_or_none(ratio),
+        "wall_time_s": float(f.attrs.get("wall_time_s", math.nan)),
+        "realtime_factor": float(f.attrs.get("realtime_factor", math.nan)),
+        "complete": bool(f.attrs.get("complete", False)),
+        "energy_relative_residual": audit.get("relative_residual"),
+        "warnings": warnings,
+        "error": f.attrs.get("error") or None,
+    }
+    if mode in TRIPS:
+        result.update(_trip_metrics(f, sel, t, hookload, params))
+    elif mode in ON_BOTTOM:
+        result.update(_drilling_metrics(wob, tob, omega, rop, params))
+    elif mode == "rotating_off_bottom":
+        result.update(_off_bottom_metrics(torque, params))
+    result.update(_residuals(f, sel))
+    return result
+

@@ -20,15 +20,19 @@ def summary(
     end: Optional[str] = typer.Option(
         None, "--to", help="End of the window, as --from; default: the end of the run."),
     as_json: bool = typer.Option(False, "--json", help="Print one JSON object on stdout."),
+    phase: Optional[str] = typer.Option(
+        None, "--phase", help="Second half of this phase of a program: its number (from 1) "
+        "or its name."),
 ):
     """Key metrics of a run over a time window, by its operating mode.
 
-    Example: drillsim summary run.h5 --from "30 s" --to "1 min" --json
+    Example: drillsim summary run.h5 --from "30 s" --to "1 min" --json;
+    drillsim summary run.h5 --phase drill
     """
     with exit_codes():
         from drillsim import api
 
-        data = api.summary(run_file, start, end)
+        data = api.summary(run_file, start, end, phase=phase)
     if as_json:
         print_json(data)
     else:
