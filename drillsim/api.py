@@ -485,7 +485,7 @@ def tune_friction(plan: PlanLike, field_file: Path | str,
                   segment_length: float | None = None, confirm: bool = False,
                   confirm_depths: int = 3, plot: Path | str | None = None,
                   trips: str | Sequence[int] | None = None,
-                  min_trip_span: float | None = None) -> dict:
+                  min_trip_span: float | None = None, progress=None) -> dict:
     """Fit the friction factors and nuisance parameters to field data (PRODUCT.md
     `drillsim tune-friction`, MODEL.md 8); return the `--json` report (SI units).
 
@@ -501,7 +501,9 @@ def tune_friction(plan: PlanLike, field_file: Path | str,
     A field file with a `time` column is a rig time log (drillsim.tuning.trips_workflow):
     the trips are found in it, `block_weight` is 'auto' or 'slips' (from the in-slips
     samples), 'fit' (one per trip) or a force, `trips` picks trips by number ('1,2,4')
-    and `min_trip_span` (m) is the shortest trip kept.
+    and `min_trip_span` (m) is the shortest trip kept. `progress(done, total)`, when
+    given, follows the building of the string at each observed depth (a drilling log or
+    broomstick).
     """
     from drillsim import tuning
     from drillsim.fielddata import read_field_data
@@ -560,7 +562,7 @@ def tune_friction(plan: PlanLike, field_file: Path | str,
         depth_range=_depth_range(depth_range, "--depth-range"),
         validate_range=_depth_range(validate_range, "--validate-range"),
         min_rpm=min_rpm, min_wob=min_wob_n, stale_run=stale_run, channels=chosen,
-        segment_length=segment_length)
+        segment_length=segment_length, progress=progress)
     report = tuning.result_dict(outcome)
     if confirm:
         report["confirm"] = tuning.confirm(outcome, confirm_depths)

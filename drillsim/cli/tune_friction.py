@@ -7,11 +7,13 @@ report and plot in drillsim.tuning); here are the options and the readable repor
 from __future__ import annotations
 
 import math
+import sys
+from contextlib import contextmanager
 from pathlib import Path
 
 import typer
 
-from drillsim.cli._app import add_command, err, exit_codes, print_json
+from drillsim.cli._app import add_command, err, exit_codes, print_json, stderr_console
 
 COMMAND_NAME = "tune-friction"
 
@@ -100,7 +102,7 @@ def tune_friction(
 
     Example: drillsim tune-friction configs/twin_well.yaml fielddata/twin_broomstick.csv --plot broomstick.png
     """
-    with exit_codes():
+    with exit_codes(), _depth_progress() as progress:
         from drillsim import api
 
         report = api.tune_friction(
@@ -111,7 +113,7 @@ def tune_friction(
             min_rpm=min_rpm, min_wob=min_wob, stale_run=stale_run, loss=loss,
             sigma=list(sigma or []), segment_length=segment_length, confirm=confirm,
             confirm_depths=confirm_depths, plot=plot, trips=trips,
-            min_trip_span=min_trip_span)
+            min_trip_span=min_trip_span, progress=progress)
     for warning in report["warnings"]:
         err(f"warning: {warning}")
     for note in report["notes"]:
@@ -230,3 +232,39 @@ def format_report(d: dict) -> str:
 def register(app: typer.Typer) -> None:
     """Add `tune-friction` to `app` (once)."""
     add_command(app, COMMAND_NAME, tune_friction)
+
+
+# a bar for the string at each observed depth: shown from this many depths (about 1 ms each)
+PROGRESS_FROM_DEPTHS = 2000
+
+
+@contextmanager
+def _depth_progress():
+    """A progress callback for api.tune_friction: on a terminal (stderr) a rich bar that
+    pulses while the file is read and selected, then counts the depths at which the
+    string is built once they are many; elsewhere nothing."""
+    if not sys.stderr.isatty():
+        yield None
+        return
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, \
+        TimeRemainingColumn
+
+    bar = Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
+                   TimeRemainingColumn(), transient=True, console=stderr_console())
+    working = bar.add_task("reading the field file", total=None)
+    depths = None
+
+    def update(done: int, total: int) -> None:
+        nonlocal depths
+        if total < PROGRESS_FROM_DEPTHS:
+            return
+        if depths is None:
+            bar.update(working, visible=False)
+            depths = bar.add_task("string at each depth", total=total)
+        bar.update(depths, completed=done, total=total)
+
+    bar.start()
+    try:
+        yield update
+    finally:
+        bar.stop()

@@ -45,10 +45,17 @@ def bundle_at_depth(plan, trajectory, depth: float, segment_length: float | None
 class DepthSet:
     """Segment bundles of the string at a set of bit depths, flattened for the kernels."""
 
-    def __init__(self, plan, trajectory, depths, segment_length: float | None = None):
+    def __init__(self, plan, trajectory, depths, segment_length: float | None = None,
+                 progress=None):
+        """`progress(done, total)`, when given, is called as the bundles are built (about
+        1 ms each: a long field file shows a bar, drillsim.cli.tune_friction)."""
         self.depths = np.asarray(depths, dtype=float)
-        bundles = [bundle_at_depth(plan, trajectory, float(d), segment_length)
-                   for d in self.depths]
+        bundles = []
+        total = self.depths.size
+        for k, d in enumerate(self.depths):
+            bundles.append(bundle_at_depth(plan, trajectory, float(d), segment_length))
+            if progress is not None and (k % 256 == 255 or k == total - 1):
+                progress(k + 1, total)
         self.bundles = bundles
         counts = np.array([b.n for b in bundles], dtype=np.int64)
         self.stop = np.cumsum(counts)

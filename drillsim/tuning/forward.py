@@ -16,16 +16,43 @@ import numpy as np
 from drillsim.tuning.depths import DepthSet
 from drillsim.tuning.observations import CHANNELS, HOOKLOAD_CHANNELS, Observations
 
+# Up to this many distinct bit depths, every observation has the string at its own depth
+# (rounded to 1 um). Beyond it (a long high-rate log), the depths are rounded to the
+# finest grid of DEPTH_GRID_STEPS that leaves at most this many: a bundle costs about
+# 1 ms and holds the string's segments, so 1e6 distinct depths would take 15 min and
+# gigabytes. The hookload error of a depth moved by h/2 is about w h / 2 (w the buoyed
+# weight per metre, ~400 N/m: 20 N on a 0.1 m grid), far below field scatter.
+MAX_EXACT_DEPTHS = 5000
+DEPTH_GRID_STEPS = (0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0)
+
+
+def depth_grid(depth: np.ndarray) -> float | None:
+    """The grid step (m) the observed depths are rounded to, None when each is kept."""
+    if np.unique(np.round(depth, 6)).size <= MAX_EXACT_DEPTHS:
+        return None
+    for step in DEPTH_GRID_STEPS:
+        if np.unique(np.round(depth / step)).size <= MAX_EXACT_DEPTHS:
+            return step
+    return DEPTH_GRID_STEPS[-1]
+
 
 class ForwardModel:
     """Predictions of every observation for given parameters (SI)."""
 
-    def __init__(self, plan, trajectory, obs: Observations, segment_length=None):
+    def __init__(self, plan, trajectory, obs: Observations, segment_length=None,
+                 progress=None):
         self.plan = plan
         self.obs = obs
         self.segment_length = segment_length
-        depths, inverse = np.unique(np.round(obs.depth, 6), return_inverse=True)
-        self.depth_set = DepthSet(plan, trajectory, depths, segment_length)
+        self.depth_grid = depth_grid(obs.depth)
+        if self.depth_grid is None:
+            depths, inverse = np.unique(np.round(obs.depth, 6), return_inverse=True)
+        else:
+            # d_k = h round(d / h): the string at the nearest grid depth
+            cells, inverse = np.unique(np.round(obs.depth / self.depth_grid),
+                                       return_inverse=True)
+            depths = cells * self.depth_grid
+        self.depth_set = DepthSet(plan, trajectory, depths, segment_length, progress)
         self.index = inverse.astype(np.int64)
         ch = obs.channel
         self.masks = {c: ch == c for c in CHANNELS}
