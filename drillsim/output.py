@@ -104,6 +104,15 @@ def block_rows(every: int, n_nodes: int) -> tuple[int, int]:
     return every * along, along
 
 
+# along-string codes (stuck flag, buckling state) as int8, every other history float32
+INT8_NODE_CHANNELS = ("string/stuck", "string/buckling")
+
+
+def node_dtype(name: str) -> str:
+    """The HDF5 type of an along-string history."""
+    return "i1" if name in INT8_NODE_CHANNELS else "f4"
+
+
 @dataclass
 class RunWriter:
     """Writes the samples of a run to an HDF5 file in whole blocks, opening it only for
@@ -202,7 +211,7 @@ class RunWriter:
             # along-string histories in float32 (7 digits), whatever the precision
             ds = f.create_dataset(name, shape=(0, n), maxshape=(None, n),
                                   chunks=(self.string_chunk, n),
-                                  dtype="i1" if name.endswith("stuck") else "f4",
+                                  dtype=node_dtype(name),
                                   **COMPRESSION)
             self._describe(ds, units, desc)
             ds.dims[0].attach_scale(string_time)
@@ -324,7 +333,7 @@ class RunWriter:
         scalar_bytes = 8 * (len(self._scalar_channels()) + len(ENERGY_CHANNELS) + 2
                             + len(self._groups()) + len(self.series))  # + time, depth and the group times
         string_row = 8 + self.n_nodes * sum(
-            1 if name.endswith("stuck") else 4 for name, *_ in NODE_CHANNELS)
+            np.dtype(node_dtype(name)).itemsize for name, *_ in NODE_CHANNELS)
         string_new = self.string_rows(end) - self.string_rows(start)
         need = (end - start) * scalar_bytes + string_new * string_row + self.SPACE_RESERVE
         free = shutil.disk_usage(folder).free
