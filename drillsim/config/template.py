@@ -260,6 +260,10 @@ class _Writer:
                 raise TemplateError(f"{path}: required, and STARTER has no value for it")
             self.emit(indent, f"{name}:", True, note)
             return
+        if isinstance(value, dict):  # a mapping field (operation.replay.columns)
+            text = ", ".join(f"{k}: {v}" for k, v in value.items())
+            self.emit(indent, f"{name}: {{{text}}}", commented, note)
+            return
         self.emit(indent, f"{name}: {self.units.write(value, kind, unit)}", commented, note)
 
     def note(self, model, name, info, kind, starter: bool, default) -> str:

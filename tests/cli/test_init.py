@@ -112,3 +112,13 @@ def test_comments_give_unit_and_source_of_defaults():
     assert "kg" in line and "default 20000.0 kg" in line and "schema.py Rig" in line
     line = next(x for x in text.splitlines() if x.strip().startswith("contact_stiffness:"))
     assert "MODEL.md 4" in line
+
+
+def test_programs_and_replay_are_described(tmp_path):
+    """A mapping field (operation.replay.columns) once made `drillsim init` an internal
+    error; the program's phases and the replay's keys are in the plan, commented out."""
+    text = plan_template("si")
+    for key in ("# program:", "# replay:", "# columns: {}", "# max_gap: 60.0", "# duration:"):
+        assert key in text, key
+    done = invoke_cli(["init", str(tmp_path / "p.yaml")])
+    assert done.exit_code == 0
