@@ -284,7 +284,7 @@ def summary(run_file: Path | str, start: float | str | None = None,
         return summarize(run_file, start, end, phase=phase)
     except DrillsimError:
         raise
-    except (OSError, RuntimeError, KeyError, ValueError, TypeError) as exc:
+    except (OSError, RuntimeError, KeyError, ValueError, TypeError, IndexError) as exc:
         # h5py's and json's errors of a damaged file (bit flips, a cut-off copy)
         raise RunFileError(f"{run_file} cannot be read as a drillsim run (damaged?): "
                            f"{type(exc).__name__}: {exc}") from None
@@ -319,7 +319,7 @@ def plot(run_file: Path | str, output: Path | str | None = None, *,
         return plot_run(run_file, target, *window)
     except DrillsimError:
         raise
-    except (OSError, RuntimeError, KeyError, ValueError, TypeError) as exc:
+    except (OSError, RuntimeError, KeyError, ValueError, TypeError, IndexError) as exc:
         # h5py's errors of a damaged file (the figure's own write is an OutputError)
         raise RunFileError(f"{run_file} cannot be read as a drillsim run (damaged?): "
                            f"{type(exc).__name__}: {exc}") from None

@@ -272,7 +272,11 @@ def _window(f: h5py.File, path: Path, t: np.ndarray, t0: float, end: float | Non
                            f"(the run holds {float(t[0]):g} - {t_end:.3f} s)")
 
     def get(name):
-        return f[name][:][sel].astype(float)  # float32 files too, in float64
+        values = f[name][:]
+        if values.shape[:1] != t.shape:  # a damaged file (a header bit flipped)
+            raise RunFileError(f"{path}: {name} holds {values.shape[0]} samples but /time "
+                               f"{t.size}: the file is damaged")
+        return values[sel].astype(float)  # float32 files too, in float64
 
     wob = get("bit/weight_on_bit")
     tob = get("bit/torque_on_bit")
