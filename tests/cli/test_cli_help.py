@@ -47,9 +47,13 @@ def test_command_list_rows_are_whole_sentences_at_80_columns():
     assert all(len(row) == 80 for row in rows)
 
 
-def test_shell_completion_is_offered():
+def test_shell_completion_is_offered(monkeypatch):
     text = help_text("--help")
     assert "--install-completion" in text and "--show-completion" in text
+    # `--show-completion` detects the shell from the parent processes, which a test run
+    # in the background or under CI may not have; typer's switch makes it take the shell
+    # as its value instead (read when the command is built, at each invoke)
+    monkeypatch.setenv("_TYPER_COMPLETE_TEST_DISABLE_SHELL_DETECTION", "1")
     script = CliRunner().invoke(app, ["--show-completion", "bash"])
     assert script.exit_code == 0 and "drillsim" in script.stdout, (
         script.output, repr(script.exception))
