@@ -106,7 +106,9 @@ def lateral_state(run_file: Path, start: float = 20.0) -> tuple[float, float]:
     import numpy as np
 
     with h5py.File(run_file, "r") as f:
-        window = f["time"][...] >= start
+        # the along-string histories have their own, coarser time axis
+        times = f["string/time"][...] if "string/time" in f else f["time"][...]
+        window = times >= start
         lateral = f["string/md"][...] > LATERAL_TOP
         stuck = f["string/stuck"][window][:, lateral]
         helical = f["string/buckling"][window][:, lateral] == 2
