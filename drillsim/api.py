@@ -328,12 +328,11 @@ def plot(run_file: Path | str, output: Path | str | None = None, *,
 def _time_option(value: float | str | None, option: str) -> float | None:
     """A time option (number in s or a string with units) in s; ConfigError (exit 2)
     naming the option otherwise."""
-    if value is None:
+    from drillsim.summary import window_bound
+
+    seconds = window_bound(value, option)
+    if seconds is None:
         return None
-    try:
-        seconds = to_plan_unit(value, "time")
-    except UnitParseError as exc:
-        raise ConfigError([Problem(option, str(exc))]) from None
     if seconds < 0:
         raise ConfigError([Problem(option, f"{value!r} is before the start of the run")])
     return seconds
@@ -567,7 +566,13 @@ def tune_friction(plan: PlanLike, field_file: Path | str,
     if confirm:
         report["confirm"] = tuning.confirm(outcome, confirm_depths)
     written = tuning.plot(outcome, plot) if plot is not None else None
-    report["plot"] = None if written is None else str(written)
+    return _with_inputs(report, loaded, data, written)
+
+
+def _with_inputs(report: dict, loaded, data, figure) -> dict:
+    """The report with what it was made from: the figure, the plan, the field file and
+    the header and unit of each column read."""
+    report["plot"] = None if figure is None else str(figure)
     report["plan"] = str(loaded.path)
     report["field_data"] = str(data.path)
     report["columns"] = {k: {"header": s.header, "unit": s.unit}
@@ -591,12 +596,7 @@ def _tune_time_log(loaded, trajectory, data, block_value, block_text, trips, min
                                            segment_length=segment_length)
     report = trips_workflow.time_log_report(outcome)
     written = trips_plot.plot_time_log(outcome, plot) if plot is not None else None
-    report["plot"] = None if written is None else str(written)
-    report["plan"] = str(loaded.path)
-    report["field_data"] = str(data.path)
-    report["columns"] = {k: {"header": s.header, "unit": s.unit}
-                         for k, s in data.columns.items()}
-    return report
+    return _with_inputs(report, loaded, data, written)
 
 
 # =========================================================================== agitator

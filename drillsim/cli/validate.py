@@ -8,6 +8,7 @@ from typing import List, Optional
 import typer
 
 from drillsim.cli._app import SET_HELP, add_command, exit_codes, print_json
+from drillsim.cli.torque_drag import buckling_text
 
 COMMAND_NAME = "validate"
 
@@ -76,23 +77,6 @@ def step_lines(data: dict) -> list[str]:
             f"                      (the largest step <= {why}",
             "                      that divides simulation.output.interval, so that every",
             "                      stored sample falls on a step)"]
-
-
-def intervals_text(intervals: list) -> str:
-    """'1367.8-1815.5 m, ...' or 'none'."""
-    if not intervals:
-        return "none"
-    return ", ".join(f"{top:.1f}-{bottom:.1f} m" for top, bottom in intervals)
-
-
-def buckling_text(buckling: dict, case: str) -> str:
-    """The readable buckling lines of a torque-drag or validate result."""
-    return (
-        f"buckling ({case})\n"
-        f"  sinusoidal         {intervals_text(buckling['sinusoidal_intervals'])}\n"
-        f"  helical            {intervals_text(buckling['helical_intervals'])}\n"
-        f"  lock-up WOB        {buckling['lockup_wob'] / 1e3:9.1f} kN"
-    )
 
 
 def register(app: typer.Typer) -> None:
