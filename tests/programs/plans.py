@@ -4,9 +4,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import h5py
-
 from drillsim.config.loader import load_plan_text
+from tests.golden.cases import datasets  # noqa: F401 - the programs tests compare files
 
 ROOT = Path(__file__).resolve().parents[2]
 CONFIGS = ROOT / "configs"
@@ -24,13 +23,3 @@ def with_operation(config: str, operation: str, simulation: str = "", extra: str
 
 def load(text: str, base_dir: Path | None = None, overrides=()):
     return load_plan_text(text, base_dir or ROOT, "plan.yaml", list(overrides))
-
-
-def datasets(path: Path) -> dict:
-    found = {}
-    with h5py.File(path, "r") as f:
-        def visit(name, obj):
-            if isinstance(obj, h5py.Dataset):
-                found[name] = obj[()]
-        f.visititems(visit)
-    return found
