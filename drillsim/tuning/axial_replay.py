@@ -308,13 +308,14 @@ def axial_replay(plan_path, log_path, *, trip: int | None = None,
                  fit_trips_text: str = "1,2,4,5", mu_cased: float | None = None,
                  mass_scale: float | None = None, segment_length: float = 30.0,
                  max_strokes: int | None = None, folder: Path | None = None,
-                 columns=None, progress=None, block_path: str = "pchip") -> AxialReplay:
+                 columns=None, progress=None, block_path: str = "pchip",
+                 overrides=None) -> AxialReplay:
     """The axial replay of one trip (module docstring). `trip`: its number (from 1);
     default the one with the most moving samples among `fit_trips_text`. mu_cased and the
     mass scale are fitted to the trips of `fit_trips_text` (block weight from the slips,
     as tune-friction) unless both are given. `max_strokes` replays only the first strokes
     of the trip (tests). `block_path`: 'pchip' or 'linear' (`block_path`). Runs go to
-    `folder` (a temporary folder by default)."""
+    `folder` (a temporary folder by default). `overrides`: ``PATH=VALUE`` of the plan."""
     import tempfile
 
     from drillsim import api
@@ -333,7 +334,7 @@ def axial_replay(plan_path, log_path, *, trip: int | None = None,
     t_start = time.perf_counter()
     if block_path not in BLOCK_PATHS:
         raise FieldDataError(f"block path {block_path!r}: use one of " + ", ".join(BLOCK_PATHS))
-    loaded = api.load(plan_path)
+    loaded = api.load(plan_path, overrides)
     plan = loaded.plan
     trajectory = trajectory_from_config(plan.trajectory, loaded.base_dir)
     data = read_field_data(log_path, list(columns or []))
