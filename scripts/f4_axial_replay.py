@@ -62,19 +62,20 @@ def table(d: dict) -> str:
     kn = 1e-3
     lines = [f"axial replay of trip {d['trip']} ({d['direction']}): {d['n_strokes']} of "
              f"{d['n_strokes_trip']} strokes, {d['n_samples']} moving hookload samples, "
-             f"{d['segment_length']:g} m segments ({'-'.join(map(str, d['n_nodes']))} nodes)",
+             f"{d['segment_length']:g} m segments ({min(d['n_nodes'])}-{max(d['n_nodes'])} nodes)",
              f"  mu_cased {d['mu_cased']:.4f}, mass scale {d['mass_scale']:.4f} "
              f"({d['friction_source']})",
              "",
-             f"  {'prediction - measured':<46}{'RMS kN':>8}{'mean kN':>9}"]
+             f"  {'prediction - measured':<46}{'RMS kN':>8}{'mean kN':>9}{'std kN':>8}"]
     for kind, v in d["dynamic"].items():
         lines.append(f"  {'dynamic, ' + kind + ' block path, at the samples':<46}"
-                     f"{v['at_samples']['rms'] * kn:>8.1f}{v['at_samples']['mean'] * kn:>9.1f}")
+                     f"{v['at_samples']['rms'] * kn:>8.1f}{v['at_samples']['mean'] * kn:>9.1f}"
+                     f"{v['at_samples']['std'] * kn:>8.1f}")
         label = f"dynamic, {kind}, {d['hookload_sampling_interval_s']:g} s mean"
         lines.append(f"  {label:<46}{v['window_mean']['rms'] * kn:>8.1f}"
-                     f"{v['window_mean']['mean'] * kn:>9.1f}")
+                     f"{v['window_mean']['mean'] * kn:>9.1f}{v['window_mean']['std'] * kn:>8.1f}")
     lines.append(f"  {'static soft string, same friction':<46}{d['static']['rms'] * kn:>8.1f}"
-                 f"{d['static']['mean'] * kn:>9.1f}")
+                 f"{d['static']['mean'] * kn:>9.1f}{d['static']['std'] * kn:>8.1f}")
     lines.append("")
     lines += [f"  note: {n}" for n in d["notes"]]
     lines.append(f"  wall time {d['wall_time_s']:.1f} s")

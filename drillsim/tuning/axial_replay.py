@@ -246,8 +246,10 @@ class AxialReplay:
         pred = {"dynamic": self.dynamic, "dynamic_mean": self.dynamic_mean,
                 "static": self.static}[which]
         r = pred - self.measured
-        # RMS = sqrt(mean(r^2)), mean = mean(r); r = predicted - measured
-        return {"rms": float(np.sqrt(np.mean(r ** 2))), "mean": float(np.mean(r))}
+        # RMS = sqrt(mean(r^2)), mean = mean(r), scatter = sqrt(RMS^2 - mean^2) = std(r);
+        # r = predicted - measured
+        return {"rms": float(np.sqrt(np.mean(r ** 2))), "mean": float(np.mean(r)),
+                "std": float(np.std(r))}
 
 
 def replay_stroke(loaded, epochs, epoch_index: int, data, stroke: Stroke, members,
