@@ -113,9 +113,9 @@ def trip_strokes(data, samples: TripSamples, trip: int,
 def _scaled_string(raw: list[dict], comps, depth: float, scale: float) -> list[dict]:
     """The raw string entries of `comps` (validated, SI) with the masses scaled by `scale`
     and the top component's length set so that the bit is at `depth`."""
-    by_name = list(raw)[-len(comps):]  # string_at_depth keeps the lower components
+    lower = list(raw)[-len(comps):]  # string_at_depth keeps the lower components
     out = []
-    for entry, comp in zip(by_name, comps):
+    for entry, comp in zip(lower, comps):
         e = copy.deepcopy(entry)
         if getattr(comp, "linear_mass", None) is not None:
             e["linear_mass"] = float(comp.linear_mass) * scale  # kg/m
