@@ -183,6 +183,23 @@ def stderr_console():
 
 
 # --------------------------------------------------------------------------- text
+def intervals_text(intervals: list) -> str:
+    """'1367.8-1815.5 m, ...' or 'none'."""
+    if not intervals:
+        return "none"
+    return ", ".join(f"{top:.1f}-{bottom:.1f} m" for top, bottom in intervals)
+
+
+def buckling_text(buckling: dict, case: str) -> str:
+    """The readable buckling lines of a torque-drag or validate result."""
+    return (
+        f"buckling ({case})\n"
+        f"  sinusoidal         {intervals_text(buckling['sinusoidal_intervals'])}\n"
+        f"  helical            {intervals_text(buckling['helical_intervals'])}\n"
+        f"  lock-up WOB        {buckling['lockup_wob'] / 1e3:9.1f} kN"
+    )
+
+
 def summary_text(d: dict) -> str:
     """The readable table of a run's summary (`drillsim run` and `drillsim summary`),
     by the run's mode (drillsim.api.summary_text)."""

@@ -7,7 +7,7 @@ from typing import List, Optional
 
 import typer
 
-from drillsim.cli._app import SET_HELP, add_command, exit_codes, print_json
+from drillsim.cli._app import SET_HELP, add_command, buckling_text, exit_codes, print_json
 
 COMMAND_NAME = "torque-drag"
 
@@ -42,23 +42,6 @@ def torque_drag(
         f"off-bottom torque    {data['off_bottom_torque'] / 1e3:9.2f} kN m\n"
         + buckling_text(data["buckling"], "slack-off" if data["wob"] == 0 else
                         f"sliding, WOB {data['wob'] / 1e3:.1f} kN")
-    )
-
-
-def intervals_text(intervals: list) -> str:
-    """'1367.8-1815.5 m, ...' or 'none'."""
-    if not intervals:
-        return "none"
-    return ", ".join(f"{top:.1f}-{bottom:.1f} m" for top, bottom in intervals)
-
-
-def buckling_text(buckling: dict, case: str) -> str:
-    """The readable buckling lines of a torque-drag or validate result."""
-    return (
-        f"buckling ({case})\n"
-        f"  sinusoidal         {intervals_text(buckling['sinusoidal_intervals'])}\n"
-        f"  helical            {intervals_text(buckling['helical_intervals'])}\n"
-        f"  lock-up WOB        {buckling['lockup_wob'] / 1e3:9.1f} kN"
     )
 
 

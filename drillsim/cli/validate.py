@@ -7,8 +7,7 @@ from typing import List, Optional
 
 import typer
 
-from drillsim.cli._app import SET_HELP, add_command, exit_codes, print_json
-from drillsim.cli.torque_drag import buckling_text
+from drillsim.cli._app import SET_HELP, add_command, buckling_text, exit_codes, print_json
 
 COMMAND_NAME = "validate"
 
