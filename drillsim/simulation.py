@@ -159,6 +159,10 @@ def make_solver(model: Model):
 
         return LsodaSolver(model, interval, rtol=integ.rtol, atol=integ.atol,
                            smoothing_speed=integ.smoothing_speed), limit
+    if integ.method == "implicit":
+        from drillsim.solvers.implicit import make_implicit_solver
+
+        return make_implicit_solver(model, interval), limit
     try:
         agitator_hz = float(model.SP[L.SP_AG_FREQ]) if model.agitator_node >= 0 else 0.0
         dt, every = choose_step(integ.dt, limit, interval, force=integ.force,

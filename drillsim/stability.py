@@ -179,3 +179,52 @@ def step_budget_problem(plan, bundle, limit: StepLimit, dt: float, every: int,
             f"{cost}: the {label} (string[{index}]), {length:.3g} m long, forces a stable "
             f"step of {limit.stable_time_step:.3g} s; make it at least {shortest:.3g} m long "
             "(or merge it into its neighbour), or check its linear_mass, od, id and material")
+
+
+# --------------------------------------------------------------------------- implicit step
+# simulation.integrator.method: implicit (drillsim.kernels.implicit_step) has no chain
+# stability limit; its default step is set by accuracy (docs/verification/implicit.md):
+IMPLICIT_DT_TARGET = 2.0e-3  # s: the accuracy target of the trapezoidal chains
+# the asperity element over one step: h omega_a <= 0.7 keeps its breakaway and re-stick
+# within a few per cent (tests/verification/test_friction_element.py, time-step robustness)
+IMPLICIT_ASPERITY_LIMIT = 0.7
+
+
+def asperity_step_limit(model) -> float:
+    """0.7 / omega_a,max (s): omega_a = sqrt(k_a / m) of the stiffest asperity, k_a =
+    mu_s N / delta0, with N estimated as the node's buoyed weight across the hole
+    |W sin a| (the tension's curvature term adds to it in bends) and m the smaller of
+    the node's mass and its tangential mass J / r_c^2; inf without wall friction."""
+    from drillsim import layout as L
+
+    NP, SP = model.NP, model.SP
+    normal = np.abs(NP[L.NP_W] * NP[L.NP_SIN])
+    # k_a = mu_s N / delta0
+    k_a = NP[L.NP_MUS] * normal / SP[L.SP_DELTA0]
+    mass = np.minimum(NP[L.NP_M], NP[L.NP_J] / NP[L.NP_RC] ** 2)
+    # omega_a = sqrt(k_a / m)
+    omega = float(np.max(np.sqrt(k_a / mass))) if len(mass) else 0.0
+    return IMPLICIT_ASPERITY_LIMIT / omega if omega > 0 else math.inf
+
+
+def implicit_step_of_run(requested: float | None, model, output_interval: float,
+                         agitator_frequency: float = 0.0) -> dict:
+    """The step of method implicit and why: the requested dt, or the smallest of the
+    accuracy target IMPLICIT_DT_TARGET, the asperity limit (asperity_step_limit) and
+    1/40 of the agitator period, rounded DOWN so that a whole number of steps fills the
+    output interval. Keys as `step_of_run`; time_step_source is 'requested',
+    'accuracy', 'friction' or 'agitator'."""
+    if requested is not None:
+        target, source = requested, "requested"
+    else:
+        target, source = IMPLICIT_DT_TARGET, "accuracy"
+        friction = asperity_step_limit(model)
+        if friction < target:
+            target, source = friction, "friction"
+        if agitator_frequency > 0:
+            agitator_step = 1.0 / (STEPS_PER_AGITATOR_PERIOD * agitator_frequency)
+            if agitator_step < target:
+                target, source = agitator_step, "agitator"
+    every = max(1, int(math.ceil(output_interval / target - 1e-9)))
+    return {"run_time_step": output_interval / every, "steps_per_output_sample": every,
+            "time_step_target": target, "time_step_source": source}

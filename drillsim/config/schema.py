@@ -424,8 +424,12 @@ class Operation(Strict):
 
 # --------------------------------------------------------------------------- simulation
 class Integrator(Strict):
-    method: Literal["fixed", "lsoda"] = "fixed"
-    dt: PositiveTime | None = Field(None, description="default: a safe fraction of the limit")
+    method: Literal["fixed", "lsoda", "implicit"] = Field(
+        "fixed", description="fixed: explicit chains, dt below the stability limit; lsoda: "
+        "smooth verification mode; implicit: implicit chains for fine meshes, O(N) per "
+        "step, dt set by accuracy (docs/numerics.md section 8)")
+    dt: PositiveTime | None = Field(None, description="default: a safe fraction of the limit "
+                                    "(fixed), the accuracy target (implicit)")
     force: bool = Field(False, description="run a dt above the stable limit anyway")
     rtol: Annotated[float, Field(gt=0)] = 1e-6
     atol: Annotated[float, Field(gt=0)] = 1e-8
