@@ -189,14 +189,15 @@ def thomas(lo, di, up, rhs, sol, m):
         sol[i] = rhs[i] - up[i] * sol[i + 1]
 
 
-@kernel
+@kernel(inline=True)
 def predictor_friction(resultant, law, u_ax, u_tan, m_ax, m_tan, h, N, mu_s, mu_k, v_law,
                        delta, delta0, zeta, fs, i):
     """The wall friction of node i in the mode it starts the step in, as an affine
     function of the new sliding velocities: F_ax = F0_ax + G_ax u_ax', F_tan = F0_tan +
     G_tan u_tan' (N; G in N s/m). Returns (G_ax, F0_ax, G_tan, F0_tan). The element's own
     rules (friction.contact_2d / contact_1d) in their current mode; the corrector then
-    runs the element itself."""
+    runs the element itself. Inline: a called kernel with the array fs would cost a
+    reference-count update per node (wall_contact's note)."""
     if N <= 0.0 or mu_s <= 0.0:
         return 0.0, 0.0, 0.0, 0.0
     if law == FRICTION_LAW_THRESHOLD:
@@ -368,7 +369,8 @@ def implicit_step(y, fs, NP, SP, E, t, h, f, tau, v_old, w_old, aux, wk):
     wall = wall_parameters(SP)
     coupling, _nf_avg, v_b, delta0, zeta, _buckling = wall
     resultant = coupling == COUPLING_RESULTANT
-    f_ag = agitator_force_at(t, SP)
+    # the agitator force at mid-step, t + h/2 (second order with the trapezoidal chains)
+    f_ag = agitator_force_at(t + 0.5 * h, SP)
     lo = wk[W_LO]
     di = wk[W_DI]
     up = wk[W_UP]
@@ -405,8 +407,11 @@ def implicit_step(y, fs, NP, SP, E, t, h, f, tau, v_old, w_old, aux, wk):
             elif tob_slope > 0.0:
                 cx_t = tob_slope
             if contact != 0.0:
-                kx_ax = kc
-                cx_ax = cc
+                # the rock contact trapezoidal like the chain: k_c (p + p')/2 + c_c (v + v')/2
+                #   = WOB + k_c h v / 4 + (k_c / 4) h v' + (c_c / 2) (v' - v)
+                kx_ax = 0.25 * kc
+                cx_ax = 0.5 * cc
+                pe[i] -= kx_ax * h * vi
         pt[i] = ptor
         m = NP[NP_M, i]
         J = NP[NP_J, i]
@@ -452,6 +457,11 @@ def implicit_step(y, fs, NP, SP, E, t, h, f, tau, v_old, w_old, aux, wk):
     e_grav = 0.0
     e_damp = 0.0
     e_ag = 0.0
+    # the segment above node i at t and t + h, for the material dampers
+    v_up_o = v_hook
+    v_up_n = v_hook_new
+    w_up_o = w_td
+    w_up_n = w_td_new
     for i in range(n):
         vi = v_old[i]
         wi = w_old[i]
@@ -475,8 +485,8 @@ def implicit_step(y, fs, NP, SP, E, t, h, f, tau, v_old, w_old, aux, wk):
             if not motor and tob_slope > 0.0:
                 cx_t = tob_slope
             if contact != 0.0:
-                kx_ax = kc
-                cx_ax = cc
+                kx_ax = 0.25 * kc
+                cx_ax = 0.5 * cc
         rc = NP[NP_RC, i]
         m = NP[NP_M, i]
         m_t = NP[NP_J, i] / (rc * rc)
@@ -519,7 +529,7 @@ def implicit_step(y, fs, NP, SP, E, t, h, f, tau, v_old, w_old, aux, wk):
         e_damp += h * (NP[NP_CH, i] * va * va + NP[NP_CV, i] * wa * wa)
         e_ag += h * NP[NP_AG, i] * f_ag * va
         if i == ib:
-            wob_eff = wob + kx_ax * h * ua + cx_ax * (ua - vi)
+            wob_eff = wob + kx_ax * h * (vi + ua) + cx_ax * (ua - vi)
             tob_eff = tob + cx_t * (wn - wi)
             E[E_BIT] += h * wob_eff * va
             if not motor:
@@ -527,6 +537,17 @@ def implicit_step(y, fs, NP, SP, E, t, h, f, tau, v_old, w_old, aux, wk):
             wob = wob_eff
             if not motor:
                 tob = tob_eff
+        # material dampers of segment i: c_m ((dv + dv')/2)^2
+        dv = 0.5 * ((vi - v_up_o) + (ua - v_up_n))
+        dw = 0.5 * ((w_up_o - wi) + (w_up_n - wn))
+        e_damp += h * (NP[NP_CA, i] * dv * dv + NP[NP_CT, i] * dw * dw)
+        v_up_o = vi
+        v_up_n = ua
+        w_up_o = wi
+        w_up_n = wn
+        # positions: x' = x + h (v + v')/2
+        y[i] += 0.5 * h * (vi + ua)
+        y[2 * n + i] += 0.5 * h * (wi + wn)
 
     # ---- hook and drill line over the step
     vh_avg = 0.5 * (v_hook + v_hook_new)
@@ -536,19 +557,6 @@ def implicit_step(y, fs, NP, SP, E, t, h, f, tau, v_old, w_old, aux, wk):
     E[E_BLOCK] += -h * (f_line_el + f_line_d) * v_blk
     e_damp += h * f_line_d * (vh_avg - v_blk)
 
-    # ---- material dampers: c_m ((dv + dv')/2)^2
-    v_up_o = v_hook
-    v_up_n = v_hook_new
-    w_up_o = w_td
-    w_up_n = w_td_new
-    for i in range(n):
-        dv = 0.5 * ((v_old[i] - v_up_o) + (y[n + i] - v_up_n))
-        dw = 0.5 * ((w_up_o - w_old[i]) + (w_up_n - y[3 * n + i]))
-        e_damp += h * (NP[NP_CA, i] * dv * dv + NP[NP_CT, i] * dw * dw)
-        v_up_o = v_old[i]
-        v_up_n = y[n + i]
-        w_up_o = w_old[i]
-        w_up_n = y[3 * n + i]
     if prescribed:
         # the quill does tau_0 w_q on the string, tau_0 = te_0 + a_t,0 (w_q' - w_0')
         t_drive = te[0] + at[0] * (w_td_new - y[3 * n])
@@ -558,10 +566,7 @@ def implicit_step(y, fs, NP, SP, E, t, h, f, tau, v_old, w_old, aux, wk):
     E[E_DAMPING] += e_damp
     E[E_AGITATOR] += e_ag
 
-    # ---- positions: x' = x + h (v + v')/2
-    for i in range(n):
-        y[i] += 0.5 * h * (v_old[i] + y[n + i])
-        y[2 * n + i] += 0.5 * h * (w_old[i] + y[3 * n + i])
+    # ---- surface positions
     y[b + V_HOOK] = v_hook_new
     y[b + X_HOOK] = x_hook + h * vh_avg
     y[b + TH_TD] += 0.5 * h * (w_td + w_td_new)
