@@ -137,12 +137,19 @@ def validate(plan: PlanLike, overrides: Sequence[str] | None = None) -> dict:
 
 
 def _step_of_run(plan, model, limit) -> dict:
-    """The fixed step `run` will take and why (stability.step_of_run); None for LSODA."""
+    """The step `run` will take and why (stability.step_of_run; implicit_step_of_run for
+    method implicit); None for LSODA."""
     from drillsim import layout as L
     from drillsim.stability import step_of_run
 
     integ = plan.simulation.integrator
     interval = plan.simulation.output.interval
+    if integ.method == "implicit":
+        from drillsim.stability import implicit_step_of_run
+
+        agitator_hz = float(model.SP[L.SP_AG_FREQ]) if model.agitator_node >= 0 else 0.0
+        return {**implicit_step_of_run(integ.dt, model, interval, agitator_hz),
+                "output_interval": interval, "method": "implicit"}
     if integ.method != "fixed":
         return {"run_time_step": None, "steps_per_output_sample": None,
                 "time_step_target": None, "time_step_source": integ.method,

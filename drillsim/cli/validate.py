@@ -69,9 +69,16 @@ def step_lines(data: dict) -> list[str]:
     target = f"{data['time_step_target'] * 1e3:.3f} ms"
     why = {"default": f"the default dt {target}",
            "agitator": f"1/40 of the agitator period, {target}",
-           "requested": f"simulation.integrator.dt {target}"}[source]
+           "requested": f"simulation.integrator.dt {target}",
+           # method implicit: no stability limit, the step is set by accuracy
+           "accuracy": f"the implicit accuracy target {target}",
+           "friction": f"0.7 / the highest asperity frequency, {target}"}[source]
     interval = data["output_interval"]
-    return [f"  run time step       {dt * 1e3:.3f} ms = {interval * 1e3:g} ms output interval "
+    lines = []
+    if data.get("method") == "implicit":
+        lines = ["  method implicit     no stability limit (the stable step above is the fixed",
+                 "                      method's); the step is chosen for accuracy"]
+    return lines + [f"  run time step       {dt * 1e3:.3f} ms = {interval * 1e3:g} ms output interval "
             f"/ {every} steps",
             f"                      (the largest step <= {why}",
             "                      that divides simulation.output.interval, so that every",
