@@ -15,12 +15,18 @@ delay from SIGINT to the exit of a running `drillsim run`, and the peak memory o
 Friction laws (issue 11): the 30 m example drilling with the open hole on the
 `stribeck` and the `threshold` law, against the same run with the element.
 
+Implicit scheme (issue 16.3): the example at about 1000 and 3000 nodes (segment length
+2.87 and 0.957 m), drilling, with `simulation.integrator.method: implicit` (targets: 20x
+and 2x real time on one core; scripts/implicit_accuracy.py compares it with the fixed
+step).
+
 Side by side (issue 16): `--against REV` exports the git revision REV to a temporary
 folder and runs the speed cases on it and on this tree, interleaved in one invocation
 (best of `--repeats`), with the same plan files (this tree's), each tree with its own
 numba cache, and prints the ratio this/REV.
 
-Usage:  python scripts/bench.py [--duration 20] [--json] [--section all|speed|responsiveness|laws]
+Usage:  python scripts/bench.py [--duration 20] [--json]
+            [--section all|speed|responsiveness|laws|implicit]
         python scripts/bench.py --against REV [--repeats 3] [--duration 20]
 Each timed simulation runs in its own process (single core: NUMBA_NUM_THREADS=1).
 """
@@ -188,7 +194,8 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--duration", type=float, default=20.0, help="simulated seconds per run")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
-    parser.add_argument("--section", choices=("all", "speed", "responsiveness", "laws"),
+    parser.add_argument("--section",
+                        choices=("all", "speed", "responsiveness", "laws", "implicit"),
                         default="all",
                         help="which figures to measure")
     parser.add_argument("--against", metavar="REV",
@@ -215,6 +222,13 @@ def main() -> None:
             results["laws"] = friction_laws(env, str(Path(tmp) / "laws.h5"), args.duration)
     if args.section == "laws":
         _print_laws(results, args.json)
+        return
+    if args.section in ("all", "implicit"):
+        with tempfile.TemporaryDirectory() as tmp:
+            results["implicit"] = implicit_cases(env, str(Path(tmp) / "implicit.h5"),
+                                                 args.duration)
+    if args.section == "implicit":
+        _print_implicit(results, args.json)
         return
     with tempfile.TemporaryDirectory() as tmp:
         out = str(Path(tmp) / "bench.h5")
@@ -259,6 +273,8 @@ def main() -> None:
         _print_responsiveness(results, False, header=False)
     if "laws" in results:
         _print_laws(results, False, header=False)
+    if "implicit" in results:
+        _print_implicit(results, False, header=False)
 
 
 SPEED_CASES = [("30", "rotating_off_bottom"), ("30", "drilling"),
@@ -341,6 +357,35 @@ def side_by_side(rev: str, env: dict, duration: float, repeats: int, as_json: bo
               f"{1e3 * row['this_dt']:>12.3f}{1e3 * row[f'{label}_dt']:>12.3f}"
               f"{row['this_ns_per_node_step']:>19.1f}{row[f'{label}_ns_per_node_step']:>9.1f}"
               f"{row['speedup_cpu']:>11.2f}")
+
+
+# (segment length, mode, target real-time factor): about 1000 and 3000 nodes
+IMPLICIT_CASES = [("2.87", "drilling", 20.0), ("0.957", "drilling", 2.0)]
+
+
+def implicit_cases(env: dict, out: str, duration: float, repeats: int = 3) -> dict:
+    """The fine-mesh cases with method implicit, best of `repeats` (one core)."""
+    best: dict = {}
+    for _ in range(repeats):
+        for seg, mode, target in IMPLICIT_CASES:
+            r = json.loads(run_py(RUN_ONE, str(PLAN), seg, str(duration), out, mode,
+                                  "simulation.integrator.method=implicit", env=env))
+            key = f"seg{seg}_{mode}_implicit"
+            if key not in best or r["realtime_factor"] > best[key]["realtime_factor"]:
+                best[key] = dict(r, target_realtime_factor=target)
+    return best
+
+
+def _print_implicit(results: dict, as_json: bool, header: bool = True) -> None:
+    if as_json:
+        print(json.dumps(results, indent=2))
+        return
+    if header:
+        print(f"machine: {results['machine']}")
+    for key, r in results["implicit"].items():
+        print(f"{key:<34}{r['nodes']:>6}{r['dt'] * 1e3:>8.3f}{r['realtime_factor']:>8.1f}"
+              f" (target {r['target_realtime_factor']:g})  E res "
+              f"{r['energy_relative_residual']:.1e}")
 
 
 LAW_OVERRIDES = {

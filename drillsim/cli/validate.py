@@ -71,8 +71,8 @@ def step_lines(data: dict) -> list[str]:
            "agitator": f"1/40 of the agitator period, {target}",
            "requested": f"simulation.integrator.dt {target}",
            # method implicit: no stability limit, the step is set by accuracy
-           "accuracy": f"the implicit accuracy target {target}",
-           "friction": f"0.7 / the highest asperity frequency, {target}"}[source]
+           "accuracy": f"the accuracy target {target}",
+           "friction": f"0.7 / asperity frequency, {target}"}[source]
     interval = data["output_interval"]
     lines = []
     if data.get("method") == "implicit":

@@ -53,3 +53,24 @@ def test_validate_gives_the_step_run_takes(tmp_path):
 def test_lsoda_has_no_fixed_step():
     data = validate_json("--set", "simulation.integrator.method=lsoda")
     assert data["run_time_step"] is None and data["time_step_source"] == "lsoda"
+
+
+def test_implicit_step_is_explained_and_is_the_one_run_takes(tmp_path):
+    # method implicit: no stability limit; the shipped plan's agitator binds (40 steps
+    # per period of 12.8 Hz -> 1.95 ms, rounded down to 1.667 ms)
+    implicit = ("--set", "simulation.integrator.method=implicit")
+    data = validate_json(*implicit)
+    assert data["time_step_source"] == "agitator"
+    assert data["run_time_step"] == pytest.approx(0.01 / 6, rel=1e-12)
+    assert data["run_time_step"] > data["stable_time_step"]
+    text = invoke_cli(["validate", HORIZONTAL, *implicit]).stdout
+    assert "method implicit     no stability limit" in text
+    assert max(len(line) for line in text.splitlines()) <= 80
+    out = tmp_path / "r.h5"
+    run = json.loads(invoke_cli(["run", HORIZONTAL, "-o", out, "--duration", "0.02",
+                                 "--json", *implicit]).stdout)
+    assert run["dt"] == data["run_time_step"]
+    # a requested dt far above the fixed limit is taken, not refused
+    data = validate_json(*implicit, "--set", "simulation.integrator.dt=0.004")
+    assert data["time_step_source"] == "requested"
+    assert data["run_time_step"] == pytest.approx(0.01 / 3, rel=1e-12)
