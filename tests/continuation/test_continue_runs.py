@@ -154,3 +154,13 @@ def test_lsoda_continues_to_the_solver_tolerance(tmp_path):
         floor = 1e-3 if key.startswith("energy/") else 1e-6
         limit = LSODA_RANGE_TOLERANCE * float(np.max(np.abs(a[key]))) + floor
         assert float(np.max(np.abs(x - y))) <= limit, key
+
+
+def test_implicit_drilling_continues_to_the_bit(tmp_path):
+    # method implicit carries the same state as the fixed step (its scratch rows are
+    # rebuilt every step), so a continued run is the whole run to the bit
+    plan = ["operation.mode=drilling", "simulation.integrator.method=implicit"]
+    whole = run_plan(HORIZONTAL, plan, tmp_path / "whole.h5", TOTAL)
+    half = run_plan(HORIZONTAL, plan, tmp_path / "half.h5", TOTAL / 2)
+    more = run_plan(HORIZONTAL, plan, tmp_path / "more.h5", TOTAL / 2, initial_state=half.path)
+    assert_continues(whole.path, more.path)
