@@ -18,8 +18,9 @@ Scheme (one step t -> t + h):
   than the material damper on short segments, with nothing in the work terms for it).
   The mud dampers are trapezoidal too. The drill line likewise.
 * The stiff local elements keep the backward-Euler treatment of `step`: the asperity
-  spring-damper of each wall contact, the bit contact spring and damper, the bit-torque
-  slope, the motor rotor (L-stable where the stiffness is far above 1/h^2).
+  spring-damper of each wall contact, the bit-torque slope, the motor torque's slope
+  (L-stable where the stiffness is far above 1/h^2). The rock contact spring and damper
+  are trapezoidal like the chain.
 * Friction (switching) by a predictor-corrector split:
     1. predictor: each contact enters its node's row in the mode it starts the step in,
        as an affine force F = F0 + G u' (STICK: k_a (q + h u') + b_a u'; SLIP:
@@ -34,8 +35,10 @@ Scheme (one step t -> t + h):
   modes change once per step, as in `step`.
 * Boundaries as in `step`: hookload, block velocity, autodriller from the state at t;
   the prescribed quill exactly, the induction quill explicit against the torque at t
-  (drive_law); the rock face at the ROP of the previous step; the motor rotor local
-  implicit on the explicit housing. The normal forces N_i use the tensions at t.
+  (drive_law); the rock face at the ROP of the previous step. The mud-motor rotor is
+  one more row of the torsional system, tied to the housing by the motor torque
+  linearised in the step (backward Euler in the relative speed, like `step`'s rotor,
+  but implicit in the housing too). The normal forces N_i use the tensions at t.
 
 The overall order is two for smooth motion and one at a friction switch (as the fixed
 step). Energy: every work term takes the force of the step and the step-average
@@ -317,24 +320,22 @@ def implicit_step(y, fs, NP, SP, E, t, h, f, tau, v_old, w_old, aux, wk):
             rop = 0.0
     bit_boundary(SP, f, tau, n, wob, tob)
 
-    # ---- mud motor rotor: local implicit on the explicit housing (as `step`)
+    # ---- mud motor: the rotor (+ bit) joins the torsional system as row n, tied to the
+    #      housing (node n-1) by the motor torque linearised in the step:
+    #      T = T_m + c_m ((w_h' - w_h) - (w_r' - w_r)),  c_m = -dT_m/dw_rel >= 0
+    #      (with the housing explicit, as in `step`, a short bottom segment's small
+    #      inertia against c_m goes unstable at the accuracy step)
     t_motor = 0.0
     dp = 0.0
+    c_m = 0.0
+    slope_r = 0.0
+    w_house = 0.0
     if motor:
         w_house = y[3 * n + ib]
         w_rel = w_bit - w_house
         dp, t_motor, dtm = motor_torque(SP, w_rel)
-        # J_r (w' - w)/h = T_m + dT_m/dw (w' - w) - TOB - S (w' - w)
-        slope = tob_slope if tob_slope > 0.0 else 0.0
-        w_r_new = w_bit + h * (t_motor - tob) / (SP[SP_PDM_JR] - h * dtm + h * slope)
-        t_eff = t_motor + dtm * (w_r_new - w_bit)
-        tob_eff = tob + slope * (w_r_new - w_bit)
-        w_avg = 0.5 * (w_bit + w_r_new)
-        E[E_MOTOR] += h * t_eff * (w_avg - w_house)
-        E[E_BIT] += h * tob_eff * w_avg
-        y[b + W_ROTOR] = w_r_new
-        y[b + TH_ROTOR] = th_bit + h * w_r_new
-        t_motor = t_eff
+        c_m = -dtm if dtm < 0.0 else 0.0
+        slope_r = tob_slope if tob_slope > 0.0 else 0.0
 
     # ---- the trapezoidal chain forces: f_j = fe_j + a_j dv_j' with
     #      a_j = h k_j / 4 + c_j / 2,  fe_j = k_j dx_j + a_j dv_j
@@ -364,6 +365,13 @@ def implicit_step(y, fs, NP, SP, E, t, h, f, tau, v_old, w_old, aux, wk):
     at[n] = 0.0
     fe[n] = f[n]
     te[n] = tau[n]
+    n_t = n
+    if motor:
+        # the motor as the "segment" from the housing to the rotor:
+        # T = te_n + c_m (w_h' - w_r'),  te_n = T_m + c_m (w_r - w_h)
+        at[n] = c_m
+        te[n] = t_motor + c_m * (w_bit - w_house)
+        n_t = n + 1
 
     # ---- predictor rows: node i is row i+1 of the axial system (the hook is row 0)
     wall = wall_parameters(SP)
@@ -402,9 +410,7 @@ def implicit_step(y, fs, NP, SP, E, t, h, f, tau, v_old, w_old, aux, wk):
         cx_ax = 0.0
         cx_t = 0.0
         if i == ib:
-            if motor:
-                ptor -= t_motor
-            elif tob_slope > 0.0:
+            if not motor and tob_slope > 0.0:
                 cx_t = tob_slope
             if contact != 0.0:
                 # the rock contact trapezoidal like the chain: k_c (p + p')/2 + c_c (v + v')/2
@@ -446,8 +452,15 @@ def implicit_step(y, fs, NP, SP, E, t, h, f, tau, v_old, w_old, aux, wk):
     di[0] = m0 / h + a_dl + aa[0]
     up[0] = -aa[0]
     rhs[0] = m0 * v_hook / h - fl_e + m0 * g + fe[0]
+    if motor:
+        # rotor: J_r (w_r' - w_r)/h = te_n + c_m (w_h' - w_r') - TOB - S (w_r' - w_r)
+        j_r = SP[SP_PDM_JR]
+        tlo[n] = -c_m
+        tdi[n] = j_r / h + c_m + slope_r
+        tup[n] = 0.0
+        trhs[n] = j_r * w_bit / h + te[n] - tob + slope_r * w_bit
     thomas(lo, di, up, rhs, sol, n + 1)
-    thomas(tlo, tdi, tup, trhs, tsol, n)
+    thomas(tlo, tdi, tup, trhs, tsol, n_t)
     v_hook_new = sol[0]
 
     # ---- corrector: each node's element over the step, neighbours at their predicted
@@ -471,7 +484,7 @@ def implicit_step(y, fs, NP, SP, E, t, h, f, tau, v_old, w_old, aux, wk):
         at_below = at[i + 1]
         v_below = sol[i + 2] if i + 1 < n else 0.0
         w_above = tsol[i - 1] if i > 0 else 0.0
-        w_below = tsol[i + 1] if i + 1 < n else 0.0
+        w_below = tsol[i + 1] if i + 1 < n_t else 0.0
         # A = a_i + a_{i+1} + c_h / 2: the implicit chain terms on the node's own velocity
         A = aa[i] + a_below + 0.5 * NP[NP_CH, i]
         At = at[i] + at_below + 0.5 * NP[NP_CV, i]
@@ -548,6 +561,20 @@ def implicit_step(y, fs, NP, SP, E, t, h, f, tau, v_old, w_old, aux, wk):
         # positions: x' = x + h (v + v')/2
         y[i] += 0.5 * h * (vi + ua)
         y[2 * n + i] += 0.5 * h * (wi + wn)
+
+    if motor:
+        w_r_new = tsol[n]
+        w_h_new = y[3 * n + ib]
+        t_eff = te[n] + c_m * (w_h_new - w_r_new)
+        tob_eff = tob + slope_r * (w_r_new - w_bit)
+        w_avg = 0.5 * (w_bit + w_r_new)
+        # motor power T (w_r - w_h) at the step averages; TOB on the rotor
+        E[E_MOTOR] += h * t_eff * (w_avg - 0.5 * (w_house + w_h_new))
+        E[E_BIT] += h * tob_eff * w_avg
+        y[b + W_ROTOR] = w_r_new
+        y[b + TH_ROTOR] = th_bit + h * w_avg
+        t_motor = t_eff
+        tob = tob_eff
 
     # ---- hook and drill line over the step
     vh_avg = 0.5 * (v_hook + v_hook_new)

@@ -373,3 +373,25 @@ def test_fine_mesh_at_ten_times_the_fixed_limit():
                                                              rel=0.005)
     assert fine.mean(L.O_HOOKLOAD, 5.0) == pytest.approx(ref.mean(L.O_HOOKLOAD, 5.0),
                                                           rel=0.005)
+
+
+def test_mud_motor_on_a_fine_mesh():
+    """The shipped plan (motor, agitator) at 0.957 m segments (2999 nodes), rotating off
+    bottom, 15 s. With the motor housing explicit against the rotor (as in the fixed
+    step) the small inertia of the bottom node went unstable at the accuracy step: the
+    rotor locked at 21.1 rad/s and the energy residual reached 39 %. With the rotor a
+    row of the torsional system: bit (rotor) speed 16.86 rad/s over 12-15 s, as the
+    1000-node runs of both methods (16.80 fixed, 16.80 implicit, mean of 10-30 s)."""
+    loaded = load_plan(REPO / "configs" / "horizontal_well.yaml",
+                       [IMPLICIT, "simulation.segment_length=0.957"])
+    model = prepare(loaded)
+    assert model.n > 2900
+    solver, limit = make_solver(model)
+    assert solver.dt > 10.0 * limit.stable_time_step
+    r = dh.Run(model, 15.0, solver=solver)
+    assert r.status == 0
+    # against the fixed step's 16.80 rad/s at 1000 nodes (10-30 s); the locked rotor
+    # was 26 % above. 1 % (the start-up's torsional mode is not gone by 12-15 s)
+    assert r.mean(L.O_BIT_OMEGA, 12.0) == pytest.approx(16.80, rel=0.01)
+    # measured 5.6e-5
+    assert r.audit()["relative_residual"] < 1e-3
