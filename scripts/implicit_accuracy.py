@@ -11,8 +11,13 @@ residual, and the real-time factor (simulated s per wall s of `simulation.run`, 
 figure scripts/bench.py reports; best of --repeats, one core: each run in its own
 process with NUMBA_NUM_THREADS=1, one run at a time).
 
+The step scan (`--scan DT,DT,...`): the drilling cases again with method implicit at
+each given simulation.integrator.dt (one run each), against the fixed results of the
+main measurement (or of `--fixed-from FILE`, a --json file of an earlier measurement
+with the same duration and window, so that the fixed runs are not repeated).
+
 Usage:  python scripts/implicit_accuracy.py [--duration 30] [--window 10] [--repeats 3]
-            [--json FILE] [--markdown]
+            [--json FILE] [--markdown] [--scan 0.0025,0.005 [--fixed-from FILE]]
 """
 
 from __future__ import annotations
@@ -44,7 +49,7 @@ from drillsim import simulation
 from drillsim.config.loader import load_plan
 plan, seg, mode, method, duration, window, out = sys.argv[1:8]
 overrides = [f"simulation.segment_length={seg}", f"operation.mode={mode}",
-             f"simulation.integrator.method={method}"]
+             f"simulation.integrator.method={method}"] + sys.argv[8:]
 # compile (or load from the cache) with a tiny run first
 simulation.run(load_plan(plan, overrides + ["simulation.duration=0.02"]), Path(out),
                overwrite=True)
@@ -71,10 +76,10 @@ STATS = ("bit_speed_mean", "bit_speed_std", "wob_mean", "wob_std", "hookload_mea
 
 
 def run_case(seg: str, mode: str, method: str, duration: float, window: float,
-             out: str, env: dict) -> dict:
+             out: str, env: dict, *extra: str) -> dict:
     proc = subprocess.run([sys.executable, "-c", RUN_CASE, str(PLAN), seg, mode, method,
-                           str(duration), str(window), out], capture_output=True, text=True,
-                          env=env, check=False)
+                           str(duration), str(window), out, *extra], capture_output=True,
+                          text=True, env=env, check=False)
     if proc.returncode != 0:
         raise SystemExit(f"{method} {mode} {seg} m failed:\n{proc.stderr}")
     return json.loads(proc.stdout.strip().splitlines()[-1])
@@ -116,6 +121,42 @@ def measure(duration: float, window: float, repeats: int) -> dict:
     return results
 
 
+def scan(results: dict, steps: list[float]) -> list[dict]:
+    """Method implicit at each step in `steps` on the drilling cases, against the fixed
+    run of `results`."""
+    env = dict(os.environ, NUMBA_NUM_THREADS="1")
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        out = str(Path(tmp) / "scan.h5")
+        for case in results["cases"]:
+            if case["mode"] != "drilling":
+                continue
+            seg = str(case["segment_length"])
+            for dt in steps:
+                r = run_case(seg, "drilling", "implicit", results["duration"],
+                             results["window"], out, env, f"simulation.integrator.dt={dt}")
+                rows.append({"nodes": r["nodes"], "dt": r["dt"], "implicit": r,
+                             "relative_difference": differences(case["fixed"], r),
+                             "speedup": r["realtime_factor"] / case["fixed"]["realtime_factor"]})
+                print(json.dumps(rows[-1]), file=sys.stderr, flush=True)
+    return rows
+
+
+def scan_markdown(rows: list[dict]) -> str:
+    lines = ["| nodes | dt ms | RT x | bit speed mean | bit speed std | WOB mean | WOB std "
+             "| hookload mean | surface torque mean | energy residual |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    for row in rows:
+        d, r = row["relative_difference"], row["implicit"]
+        lines.append(
+            f"| {row['nodes']} | {1e3 * row['dt']:.3f} | {r['realtime_factor']:.1f} "
+            f"| {100 * d['bit_speed_mean']:+.2f} % | {100 * d['bit_speed_std']:+.1f} % "
+            f"| {100 * d['wob_mean']:+.2f} % | {100 * d['wob_std']:+.1f} % "
+            f"| {100 * d['hookload_mean']:+.3f} % | {100 * d['surface_torque_mean']:+.2f} % "
+            f"| {r['energy_relative_residual']:.1e} |")
+    return "\n".join(lines)
+
+
 def markdown(results: dict) -> str:
     lines = [f"Machine: {results['machine']}; {results['duration']:g} s simulated, statistics "
              f"over t > {results['window']:g} s; real-time factor best of "
@@ -151,11 +192,20 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=3, help="runs per case (best speed)")
     parser.add_argument("--json", type=Path, help="also write the results to this file")
     parser.add_argument("--markdown", action="store_true", help="print a markdown table")
+    parser.add_argument("--scan", help="comma-separated steps (s) for the step scan")
+    parser.add_argument("--fixed-from", type=Path,
+                        help="with --scan: the fixed results of this --json file")
     args = parser.parse_args()
-    results = measure(args.duration, args.window, args.repeats)
-    if args.json:
-        args.json.write_text(json.dumps(results, indent=2))
-    print(markdown(results) if args.markdown else json.dumps(results, indent=2))
+    if args.scan and args.fixed_from:
+        results = json.loads(args.fixed_from.read_text())
+    else:
+        results = measure(args.duration, args.window, args.repeats)
+        if args.json:
+            args.json.write_text(json.dumps(results, indent=2))
+        print(markdown(results) if args.markdown else json.dumps(results, indent=2))
+    if args.scan:
+        rows = scan(results, [float(v) for v in args.scan.split(",")])
+        print(scan_markdown(rows) if args.markdown else json.dumps(rows, indent=2))
 
 
 if __name__ == "__main__":
