@@ -306,7 +306,7 @@ def test_v14_energy_audit(case, tmp_path):
     # friction split (a switching node corrected with its neighbours at their predicted
     # velocities), the induction quill against the torque at t and the motor housing:
     # measured 1e-15 .. 3e-9 with the prescribed quill and no motor, 4.8e-5 with the
-    # induction quill, 9.9e-5 for the shipped plan (motor, agitator). MODEL.md V14:
+    # induction quill, 8.2e-5 for the shipped plan (motor, agitator). MODEL.md V14:
     # 0.5 %. A missing or mis-signed work term costs 10-100 % of the input.
     assert stored["relative_residual"] < 0.005
     if "induction" not in case and "motor" not in case:
