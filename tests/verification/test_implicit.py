@@ -245,9 +245,8 @@ def test_v6_torsional_free_vibration_frequencies(free_vibration):
         assert f_sim == pytest.approx(trapezoidal_frequency(f_ref[j], h), rel=1e-5), j
 
 
-def test_v6_second_order_in_the_step(free_vibration):
-    """Halving the step cuts the frequency error by 4 (second order): the fixed step
-    can't take 5 ms on a fine mesh at all, the implicit one is accurate there."""
+def test_v6_second_order_in_the_step():
+    """Halving the step cuts the error of the third axial mode by 4 (second order)."""
     errors = {}
     for h in (0.005, 0.0025):
         model = dh.model_of(dh.VERTICAL, IMPLICIT, f"simulation.integrator.dt={h}",
@@ -255,14 +254,12 @@ def test_v6_second_order_in_the_step(free_vibration):
         model.y0[2 * model.n - 1] = 0.01
         solver, _ = make_solver(model)
         r = dh.Run(model, 30.0, solver=solver)
-        f_ref = torsional_frequencies(model.bundle, n_modes=3)[2]
         b = model.bundle
         rig = model.plan.rig
         f_ax = chain_frequencies(np.r_[rig.hook_mass, b.mass],
                                  np.r_[rig.drill_line_stiffness, b.k_axial], n_modes=3)[2]
         f_sim = dh.spectral_peak(r.time, r.bit_axial_velocity, 0.9 * f_ax, 1.1 * f_ax)
         errors[h] = f_sim / f_ax - 1.0
-        assert f_ref > 0
     # measured -0.202 % and -0.0506 %, ratio 3.99; 3.5 .. 4.5 rejects first order (2)
     # and leaves room for the spectral estimate
     assert 3.5 < errors[0.005] / errors[0.0025] < 4.5
