@@ -159,6 +159,10 @@ def make_solver(model: Model):
 
         return LsodaSolver(model, interval, rtol=integ.rtol, atol=integ.atol,
                            smoothing_speed=integ.smoothing_speed), limit
+    if integ.method == "implicit":
+        from drillsim.solvers.implicit import make_implicit_solver
+
+        return make_implicit_solver(model, interval), limit
     try:
         agitator_hz = float(model.SP[L.SP_AG_FREQ]) if model.agitator_node >= 0 else 0.0
         dt, every = choose_step(integ.dt, limit, interval, force=integ.force,
@@ -264,7 +268,8 @@ def _run(loaded, output: Path, progress, duration, stop: _StopSignals,
     if program and solver.name != "fixed":
         raise loaded.annotate(ConfigError([Problem(
             "simulation.integrator.method", "an operation program runs with the fixed-step "
-            "integrator (method: fixed); LSODA cannot take its set-point changes yet")]))
+            f"integrator (method: fixed); {solver.name} cannot take its set-point changes "
+            "yet")]))
     if program and saved is not None:
         raise ConfigError([Problem(
             "--initial-state", "an operation program or replay starts at t = 0 from its "
