@@ -55,26 +55,15 @@ from drillsim.kernels.assembly import (
     autodriller_error,
     autodriller_integrating,
     bit_boundary,
-    bit_state,
-    block_velocity,
-    detournay_forces,
-    hookload_now,
     motor_torque,
     segment_springs,
     store_aux,
-    yigit_forces,
 )
-from drillsim.kernels.bit_rock import linear_rop
 from drillsim.kernels.boundaries import agitator_force_at
-from drillsim.kernels.drive_law import speed_set_point
 from drillsim.kernels.enums import (
-    BIT_DETOURNAY,
-    BIT_OFF_BOTTOM,
-    BIT_YIGIT,
     BLOCK_AUTODRILLER,
     COUPLING_RESULTANT,
     MOTOR_NONE,
-    TD_PRESCRIBED,
 )
 from drillsim.kernels.friction import STICK, contact_2d, contact_independent
 from drillsim.kernels.friction_laws import (
@@ -85,7 +74,12 @@ from drillsim.kernels.friction_laws import (
 )
 from drillsim.kernels.jit import kernel
 from drillsim.kernels.sampling import mechanical_energy, record, sample_springs
-from drillsim.kernels.step import STOP_CHECK_MASK, top_drive_update
+from drillsim.kernels.step import (
+    STOP_CHECK_MASK,
+    bit_rock_at_step_start,
+    surface_at_step_start,
+    top_drive_update,
+)
 from drillsim.kernels.wall_contact import (
     sliding_coefficients,
     wall_normal_force,
@@ -93,7 +87,6 @@ from drillsim.kernels.wall_contact import (
 )
 from drillsim.layout import (
     A_AG,
-    A_ROP,
     ARMED_AX,
     ARMED_TAN,
     E_AGITATOR,
@@ -135,18 +128,15 @@ from drillsim.layout import (
     NP_W,
     Q_AX,
     Q_TAN,
-    SP_BIT_MODEL,
     SP_BLOCK_MODE,
     SP_C_DL,
     SP_CC,
     SP_GRAV,
     SP_K_DL,
     SP_KC,
-    SP_KR,
     SP_M_HOOK,
     SP_MOTOR,
     SP_PDM_JR,
-    SP_TD_MODEL,
     TH_ROTOR,
     TH_TD,
     V_HOOK,
@@ -273,19 +263,8 @@ def implicit_step(y, fs, NP, SP, E, t, h, f, tau, v_old, w_old, aux, wk):
     motor = SP[SP_MOTOR] != MOTOR_NONE
 
     # ---- surface boundaries at the start of the step (as `step`)
-    x_hook = y[b + X_HOOK]
-    v_hook = y[b + V_HOOK]
-    x_blk = y[b + X_BLOCK]
-    hookload = hookload_now(y, n, SP)
-    v_blk = block_velocity(t, y, n, SP, hookload)
-    prescribed = SP[SP_TD_MODEL] == TD_PRESCRIBED
-    if prescribed:
-        w_td = speed_set_point(t, SP)
-        w_td_new = speed_set_point(t + h, SP)
-        y[b + W_TD] = w_td
-    else:
-        w_td = y[b + W_TD]
-        w_td_new = w_td
+    x_hook, v_hook, x_blk, hookload, v_blk, prescribed, w_td, w_td_new = \
+        surface_at_step_start(t, h, y, n, b, SP)
 
     # ---- spring forces at t: the normal forces, the bit boundary, the induction quill
     segment_springs(y, NP, x_hook, v_hook, y[b + TH_TD], w_td, f, tau)
@@ -299,25 +278,8 @@ def implicit_step(y, fs, NP, SP, E, t, h, f, tau, v_old, w_old, aux, wk):
 
     # ---- bit-rock interaction (as `step`)
     ib = n - 1
-    x_bit, v_bit, th_bit, w_bit = bit_state(y, n, SP)
-    wob = 0.0
-    tob = 0.0
-    tob_slope = 0.0
-    contact = 0.0
-    rop = 0.0
-    bit_model = SP[SP_BIT_MODEL]
-    if bit_model == BIT_DETOURNAY:
-        wob, tob, tob_slope, contact, rop = detournay_forces(SP, x_bit, v_bit, th_bit, w_bit,
-                                                             y[b + X_ROCK], aux[A_ROP])
-    elif bit_model != BIT_OFF_BOTTOM:
-        x_rock = y[b + X_ROCK]
-        rop = aux[A_ROP]
-        wob, tob, tob_slope, contact = yigit_forces(SP, x_bit, v_bit, th_bit, w_bit, x_rock,
-                                                    rop, 1.0 if bit_model == BIT_YIGIT else 0.0)
-        if bit_model == BIT_YIGIT:
-            rop = linear_rop(wob, w_bit, SP[SP_KR])
-        else:
-            rop = 0.0
+    x_bit, v_bit, th_bit, w_bit, wob, tob, tob_slope, contact, rop = \
+        bit_rock_at_step_start(y, n, b, SP, aux)
     bit_boundary(SP, f, tau, n, wob, tob)
 
     # ---- mud motor: the rotor (+ bit) joins the torsional system as row n, tied to the

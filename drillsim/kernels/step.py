@@ -140,6 +140,57 @@ from drillsim.layout import (
 )
 
 
+@kernel(inline=True)
+def surface_at_step_start(t, h, y, n, b, SP):
+    """The surface boundaries at the start of a step (both schemes): hook position and
+    velocity, block position, hookload, block velocity, whether the quill speed is
+    prescribed, the quill speed now and at the end of the step (a prescribed quill's is
+    written into y; an induction quill's end speed comes from `top_drive_update`)."""
+    x_hook = y[b + X_HOOK]
+    v_hook = y[b + V_HOOK]
+    x_blk = y[b + X_BLOCK]
+    hookload = hookload_now(y, n, SP)
+    v_blk = block_velocity(t, y, n, SP, hookload)
+    prescribed = SP[SP_TD_MODEL] == TD_PRESCRIBED
+    if prescribed:
+        w_td = speed_set_point(t, SP)
+        w_td_new = speed_set_point(t + h, SP)
+        y[b + W_TD] = w_td
+    else:
+        w_td = y[b + W_TD]
+        w_td_new = w_td
+    return x_hook, v_hook, x_blk, hookload, v_blk, prescribed, w_td, w_td_new
+
+
+@kernel(inline=True)
+def bit_rock_at_step_start(y, n, b, SP, aux):
+    """The bit's state and the bit-rock forces at the start of a step (both schemes):
+    (x, v, theta, omega of the bit, WOB, TOB, dTOB/domega, contact, ROP)."""
+    x_bit, v_bit, th_bit, w_bit = bit_state(y, n, SP)
+    wob = 0.0
+    tob = 0.0
+    tob_slope = 0.0
+    contact = 0.0
+    rop = 0.0
+    bit_model = SP[SP_BIT_MODEL]
+    if bit_model == BIT_DETOURNAY:
+        # depth-of-cut law (Detournay & Defourny 1992)
+        wob, tob, tob_slope, contact, rop = detournay_forces(SP, x_bit, v_bit, th_bit, w_bit,
+                                                             y[b + X_ROCK], aux[A_ROP])
+    elif bit_model != BIT_OFF_BOTTOM:
+        # yigit (cutting torque, ROP) or spring (the contact alone)
+        x_rock = y[b + X_ROCK]
+        # the rock face advances at the ROP of the previous step
+        rop = aux[A_ROP]
+        wob, tob, tob_slope, contact = yigit_forces(SP, x_bit, v_bit, th_bit, w_bit, x_rock,
+                                                    rop, 1.0 if bit_model == BIT_YIGIT else 0.0)
+        if bit_model == BIT_YIGIT:
+            rop = linear_rop(wob, w_bit, SP[SP_KR])
+        else:
+            rop = 0.0
+    return x_bit, v_bit, th_bit, w_bit, wob, tob, tob_slope, contact, rop
+
+
 @kernel
 def top_drive_update(t, h, y, b, SP, tau0):
     """Induction top drive (MODEL.md 6): new quill speed and the drive torque of the step.
@@ -202,19 +253,8 @@ def step(y, fs, NP, SP, E, t, h, f, tau, v_old, w_old, aux):
     motor = SP[SP_MOTOR] != MOTOR_NONE
 
     # ---- surface boundaries at the start of the step
-    x_hook = y[b + X_HOOK]
-    v_hook = y[b + V_HOOK]
-    x_blk = y[b + X_BLOCK]
-    hookload = hookload_now(y, n, SP)
-    v_blk = block_velocity(t, y, n, SP, hookload)
-    prescribed = SP[SP_TD_MODEL] == TD_PRESCRIBED
-    if prescribed:
-        w_td = speed_set_point(t, SP)
-        w_td_new = speed_set_point(t + h, SP)
-        y[b + W_TD] = w_td
-    else:
-        w_td = y[b + W_TD]
-        w_td_new = w_td
+    x_hook, v_hook, x_blk, hookload, v_blk, prescribed, w_td, w_td_new = \
+        surface_at_step_start(t, h, y, n, b, SP)
 
     # ---- spring forces (tension +) and torques (passed downhole) of every segment, and
     #      the node velocities they were taken at
@@ -230,28 +270,8 @@ def step(y, fs, NP, SP, E, t, h, f, tau, v_old, w_old, aux):
 
     # ---- bit-rock interaction at the bottom node (rotor with a mud motor)
     ib = n - 1
-    x_bit, v_bit, th_bit, w_bit = bit_state(y, n, SP)
-    wob = 0.0
-    tob = 0.0
-    tob_slope = 0.0
-    contact = 0.0
-    rop = 0.0
-    bit_model = SP[SP_BIT_MODEL]
-    if bit_model == BIT_DETOURNAY:
-        # depth-of-cut law (Detournay & Defourny 1992)
-        wob, tob, tob_slope, contact, rop = detournay_forces(SP, x_bit, v_bit, th_bit, w_bit,
-                                                             y[b + X_ROCK], aux[A_ROP])
-    elif bit_model != BIT_OFF_BOTTOM:
-        # yigit (cutting torque, ROP) or spring (the contact alone)
-        x_rock = y[b + X_ROCK]
-        # the rock face advances at the ROP of the previous step
-        rop = aux[A_ROP]
-        wob, tob, tob_slope, contact = yigit_forces(SP, x_bit, v_bit, th_bit, w_bit, x_rock,
-                                                    rop, 1.0 if bit_model == BIT_YIGIT else 0.0)
-        if bit_model == BIT_YIGIT:
-            rop = linear_rop(wob, w_bit, SP[SP_KR])
-        else:
-            rop = 0.0
+    x_bit, v_bit, th_bit, w_bit, wob, tob, tob_slope, contact, rop = \
+        bit_rock_at_step_start(y, n, b, SP, aux)
     # bottom boundary: the rock pushes the bit uphole with WOB
     bit_boundary(SP, f, tau, n, wob, tob)
 
