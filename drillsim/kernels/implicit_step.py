@@ -56,7 +56,6 @@ from drillsim.kernels.assembly import (
     autodriller_integrating,
     bit_boundary,
     motor_torque,
-    segment_springs,
     store_aux,
 )
 from drillsim.kernels.boundaries import agitator_force_at
@@ -78,7 +77,7 @@ from drillsim.kernels.step import (
     STOP_CHECK_MASK,
     bit_rock_at_step_start,
     surface_at_step_start,
-    top_drive_update,
+    springs_and_quill,
 )
 from drillsim.kernels.wall_contact import (
     sliding_coefficients,
@@ -250,6 +249,24 @@ def predictor_friction(resultant, law, u_ax, u_tan, m_ax, m_tan, h, N, mu_s, mu_
     return g_ax, f_ax, g_tan, f_tan
 
 
+@kernel(inline=True)
+def bit_row_terms(i, ib, motor, tob_slope, contact, kc, cc):
+    """The implicit terms of node i's rows from the bit (zero off the bit node):
+    (k_c / 4 on the axial position, c_c / 2 on the axial velocity, the TOB slope on the
+    torsional one without a motor). The rock contact is trapezoidal like the chain:
+    k_c (p + p')/2 + c_c (v + v')/2 = WOB + k_c h v / 4 + (k_c / 4) h v' + (c_c / 2)(v' - v)."""
+    kx_ax = 0.0
+    cx_ax = 0.0
+    cx_t = 0.0
+    if i == ib:
+        if not motor and tob_slope > 0.0:
+            cx_t = tob_slope
+        if contact != 0.0:
+            kx_ax = 0.25 * kc
+            cx_ax = 0.5 * cc
+    return kx_ax, cx_ax, cx_t
+
+
 @kernel
 def implicit_step(y, fs, NP, SP, E, t, h, f, tau, v_old, w_old, aux, wk):
     """Advance y (and the friction states fs) from t to t + h, in place (module doc).
@@ -267,14 +284,9 @@ def implicit_step(y, fs, NP, SP, E, t, h, f, tau, v_old, w_old, aux, wk):
         surface_at_step_start(t, h, y, n, b, SP)
 
     # ---- spring forces at t: the normal forces, the bit boundary, the induction quill
-    segment_springs(y, NP, x_hook, v_hook, y[b + TH_TD], w_td, f, tau)
-    for i in range(n):
-        v_old[i] = y[n + i]
-        w_old[i] = y[3 * n + i]
-    t_drive = tau[0]
-    if not prescribed:
-        # the quill against the string torque at t (explicit, as `step`)
-        w_td_new, t_drive = top_drive_update(t, h, y, b, SP, tau[0])
+    #      (against the string torque at t, explicit, as `step`)
+    w_td_new, t_drive = springs_and_quill(t, h, y, NP, SP, n, b, x_hook, v_hook, w_td,
+                                          w_td_new, prescribed, f, tau, v_old, w_old)
 
     # ---- bit-rock interaction (as `step`)
     ib = n - 1
@@ -368,18 +380,9 @@ def implicit_step(y, fs, NP, SP, E, t, h, f, tau, v_old, w_old, aux, wk):
         ptor = te[i] - te[i + 1] - 0.5 * NP[NP_CV, i] * wi
         if i == 0:
             ptor += at[0] * w_td_new
-        kx_ax = 0.0
-        cx_ax = 0.0
-        cx_t = 0.0
-        if i == ib:
-            if not motor and tob_slope > 0.0:
-                cx_t = tob_slope
-            if contact != 0.0:
-                # the rock contact trapezoidal like the chain: k_c (p + p')/2 + c_c (v + v')/2
-                #   = WOB + k_c h v / 4 + (k_c / 4) h v' + (c_c / 2) (v' - v)
-                kx_ax = 0.25 * kc
-                cx_ax = 0.5 * cc
-                pe[i] -= kx_ax * h * vi
+        kx_ax, cx_ax, cx_t = bit_row_terms(i, ib, motor, tob_slope, contact, kc, cc)
+        if kx_ax != 0.0:  # the rock contact's k_c h v / 4 (bit_row_terms): a load
+            pe[i] -= kx_ax * h * vi
         pt[i] = ptor
         m = NP[NP_M, i]
         J = NP[NP_J, i]
@@ -453,15 +456,7 @@ def implicit_step(y, fs, NP, SP, E, t, h, f, tau, v_old, w_old, aux, wk):
         # P = P_i + a_i v_{i-1}' + a_{i+1} v_{i+1}' - A v_i
         p_ax = pe[i] + aa[i] * sol[i] + a_below * v_below - A * vi
         p_t = pt[i] + (at[i] * w_above if i > 0 else 0.0) + at_below * w_below - At * wi
-        kx_ax = 0.0
-        cx_ax = 0.0
-        cx_t = 0.0
-        if i == ib:
-            if not motor and tob_slope > 0.0:
-                cx_t = tob_slope
-            if contact != 0.0:
-                kx_ax = 0.25 * kc
-                cx_ax = 0.5 * cc
+        kx_ax, cx_ax, cx_t = bit_row_terms(i, ib, motor, tob_slope, contact, kc, cc)
         rc = NP[NP_RC, i]
         m = NP[NP_M, i]
         m_t = NP[NP_J, i] / (rc * rc)

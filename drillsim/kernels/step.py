@@ -240,6 +240,23 @@ def top_drive_update(t, h, y, b, SP, tau0):
     return w_new, t_drive
 
 
+@kernel(inline=True)
+def springs_and_quill(t, h, y, NP, SP, n, b, x_hook, v_hook, w_td, w_td_new, prescribed, f,
+                      tau, v_old, w_old):
+    """The spring tensions f and torques tau of every segment at the start of a step, the
+    node velocities they were taken at (v_old, w_old), and the quill: (speed at the end of
+    the step, drive torque); both schemes."""
+    segment_springs(y, NP, x_hook, v_hook, y[b + TH_TD], w_td, f, tau)
+    for i in range(n):
+        v_old[i] = y[n + i]
+        w_old[i] = y[3 * n + i]
+    # top drive (induction): quill speed for the end of the step, against tau_0 at t
+    t_drive = tau[0]
+    if not prescribed:
+        w_td_new, t_drive = top_drive_update(t, h, y, b, SP, tau[0])
+    return w_td_new, t_drive
+
+
 @kernel
 def step(y, fs, NP, SP, E, t, h, f, tau, v_old, w_old, aux):
     """Advance the state y (and friction states fs) from t to t + h, in place.
@@ -256,17 +273,10 @@ def step(y, fs, NP, SP, E, t, h, f, tau, v_old, w_old, aux):
     x_hook, v_hook, x_blk, hookload, v_blk, prescribed, w_td, w_td_new = \
         surface_at_step_start(t, h, y, n, b, SP)
 
-    # ---- spring forces (tension +) and torques (passed downhole) of every segment, and
-    #      the node velocities they were taken at
-    segment_springs(y, NP, x_hook, v_hook, y[b + TH_TD], w_td, f, tau)
-    for i in range(n):
-        v_old[i] = y[n + i]
-        w_old[i] = y[3 * n + i]
-
-    # ---- top drive (induction): quill speed for the end of the step
-    t_drive = tau[0]
-    if not prescribed:
-        w_td_new, t_drive = top_drive_update(t, h, y, b, SP, tau[0])
+    # ---- spring forces (tension +) and torques (passed downhole) of every segment, the
+    #      node velocities they were taken at, and the induction quill's end speed
+    w_td_new, t_drive = springs_and_quill(t, h, y, NP, SP, n, b, x_hook, v_hook, w_td,
+                                          w_td_new, prescribed, f, tau, v_old, w_old)
 
     # ---- bit-rock interaction at the bottom node (rotor with a mud motor)
     ib = n - 1
