@@ -19,18 +19,24 @@ netCDF-4 convention, as a dimension without a coordinate variable: a root coordi
 Compact: time series are chunked and compressed (gzip with the shuffle filter, which
 every HDF5 reader has), every chunk written once, so the file holds no dead space.
 
-Crash safety: the file is open only while a block of samples is written and closed in
-between, so a process killed while it computes (SIGKILL, power loss) leaves a closed,
-consistent file holding every block written so far, with complete = false. Samples are
-written in whole blocks of `block` rows (about 1000 samples, one compressed HDF5 chunk
-of every dataset) and each chunk is written once: a compressed chunk rewritten in place
-would move, and a kill before the file's index is flushed would leave the index pointing
-at space already given to another chunk. A kill therefore loses at most the samples of
-the block in progress; every orderly end (complete, SIGINT/SIGTERM, a failure) writes
-them with the closing attributes. The empty layout is written under a temporary name and
-renamed into place, so the file never exists half-made. Before each write the free
-space is checked: a full disk stops the run (OSError) with the file as the last write
-left it. SIGINT/SIGTERM are handled by drillsim.simulation, which stops between chunks.
+Crash safety: the file is never modified in place. Each write copies it to an unnamed
+file in the same folder (a reflink where the file system has them), appends the new
+samples there and renames the copy over the file (output_guard.rewrite_atomically), so a
+process killed at any moment (SIGKILL, power loss after the rename reached the disk)
+leaves at the output path a closed, consistent file, either the one before the write or
+the one after it, with complete = false. (Appending in place cannot promise that: HDF5
+writes its index and superblock when the file is closed, and a kill in between left a
+file h5py could not open.) Because each write copies the file, writes are spaced by
+wall time (CHECKPOINT_SECONDS, and at most CHECKPOINT_COST_FRACTION of the run's wall
+time); the samples in between wait in memory (at most PENDING_BYTES_MAX), so a SIGKILL
+loses at most the samples of the last second or so of wall time; every orderly end
+(complete, SIGINT/SIGTERM, a failure) writes them with the closing attributes. Samples
+are written in whole blocks of `block` rows (about 1000 samples, one compressed HDF5
+chunk of every dataset), each chunk once, so the file holds no dead space. The empty
+layout is written under a temporary name and renamed into place, so the file never
+exists half-made. Before each write the free space is checked (the new samples and the
+copy): a full disk stops the run (OSError) with the file as the last write left it.
+SIGINT/SIGTERM are handled by drillsim.simulation, which stops between chunks.
 """
 
 from __future__ import annotations
@@ -39,6 +45,7 @@ import errno
 import json
 import os
 import shutil
+import time as _time
 from dataclasses import dataclass, field
 from datetime import datetime, timezone
 from pathlib import Path
@@ -138,6 +145,15 @@ class RunWriter:
     # left free on the disk after every write, for the closing attributes (the error,
     # the energy audit) and the metadata a write adds
     SPACE_RESERVE = 512 * 1024
+    # writes (each a copy of the file, see _write) at most once per this many wall
+    # seconds, and no more than this fraction of the wall time; a SIGKILL loses at most
+    # the samples since the last write
+    CHECKPOINT_SECONDS = 1.0
+    CHECKPOINT_COST_FRACTION = 0.05
+    PENDING_BYTES_MAX = 64 * 1024 * 1024  # samples in memory that force a write
+    pending_bytes: int = 0
+    last_write: float = field(default_factory=_time.monotonic)
+    write_cost: float = 0.0  # wall seconds of the last write
 
     @classmethod
     def create(cls, path: Path, md_nodes: np.ndarray, config_yaml: str, resolved: dict,
@@ -288,40 +304,97 @@ class RunWriter:
         self.rows = start + m
         # after a failed chunk no state: the file's /state stays at its last good sample
         self.pending_state = (self.rows, state) if state is not None else None
-        self._write((self.rows // self.block) * self.block)
+        self.pending_bytes += sum(np.asarray(v).nbytes for v in values.values())
+        if self._due():
+            self._write((self.rows // self.block) * self.block)
 
-    def _write(self, upto: int) -> None:
+    def _due(self) -> bool:
+        """Whether the samples in memory should go to the file now: every write copies the
+        whole file, so writes are spaced by wall time (at least CHECKPOINT_SECONDS, and
+        at least 1/CHECKPOINT_COST_FRACTION times the last write's cost) and come sooner
+        only when the samples in memory pass PENDING_BYTES_MAX."""
+        if self.pending_bytes >= self.PENDING_BYTES_MAX:
+            return True
+        if self.rows % self.block:  # between block boundaries: the /state would lag
+            return False
+        spacing = max(self.CHECKPOINT_SECONDS, self.write_cost / self.CHECKPOINT_COST_FRACTION)
+        return _time.monotonic() - self.last_write >= spacing
+
+    def _write(self, upto: int, attrs: dict | None = None) -> None:
         """Write the pending samples up to output sample `upto` (a block boundary, or the
-        end of the run) and keep the rest in memory."""
+        end of the run) and `attrs`, keep the rest in memory. The file is never modified
+        in place: output_guard.rewrite_atomically appends to a copy and renames it over
+        the file, so a kill at any moment leaves the file before or after this write."""
         start = self.written
-        if upto <= start:
+        if upto <= start and attrs is None:
             return
-        self._check_space(start, upto)
+        upto = max(upto, start)
+        fits = self._fitting(start, upto)
+        if fits < upto:  # a nearly full disk: the blocks that fit, then the error
+            if fits > start:
+                self._write(fits)
+            self._check_space(self.written, upto)
         s_start, s_end = self.string_rows(start), self.string_rows(upto)
+        t0 = _time.monotonic()
+        written_state = [False]
+        joined = {name: np.concatenate(parts) if len(parts) > 1 else parts[0]
+                  for name, parts in self.pending.items()}
 
-        # "r+": a file deleted during the run is an error, not silently created anew;
-        # a file replaced under the run is refused before anything is written to it
-        with output_guard.open_own(self.path, self.identity) as f:
-            for name, parts in self.pending.items():
-                values = np.concatenate(parts) if len(parts) > 1 else parts[0]
+        def edit(f) -> None:
+            for name, values in joined.items():
                 first, last = (s_start, s_end) if name.startswith("string/") else (start, upto)
-                ds = f[name]
-                ds.resize(last, axis=0)
-                ds[first:last] = values[:last - first]
-                self.pending[name] = [values[last - first:]]
+                if last > first:
+                    ds = f[name]
+                    ds.resize(last, axis=0)
+                    ds[first:last] = values[:last - first]
             if self.pending_state is not None and self.pending_state[0] == upto:
                 # the solver state at the file's last sample (drillsim.continuation)
                 from drillsim.continuation import write_state
 
                 write_state(f, **self.pending_state[1])
-                self.pending_state = None
+                written_state[0] = True
+            for key, value in (attrs or {}).items():
+                f.attrs[key] = value if not isinstance(value, (dict, list)) else json.dumps(value)
+
+        self.identity = output_guard.rewrite_atomically(self.path, self.identity, edit)
+        # published: drop what the file now holds
+        for name, values in joined.items():
+            first, last = (s_start, s_end) if name.startswith("string/") else (start, upto)
+            self.pending[name] = [values[last - first:]]
+        self.pending_bytes = sum(part.nbytes for parts in self.pending.values()
+                                 for part in parts)
+        if written_state[0]:
+            self.pending_state = None
         self.written = upto
+        self.last_write = _time.monotonic()
+        self.write_cost = self.last_write - t0
 
     def _check_space(self, start: int, end: int) -> None:
         """Raise OSError(ENOSPC) before an append that would not fit on the disk: HDF5
         does not report a failed chunk write until the file is closed (and then only as
         ignored exceptions), so a full disk would leave a broken file. Checked first, the
-        file stays as the last append left it, readable."""
+        file stays as the last write left it, readable."""
+        need, free = self._space(start, end)
+        if free < need:
+            raise OSError(errno.ENOSPC,
+                          f"No space left on device: {free / 1e6:.2f} MB free in "
+                          f"{self.path.parent}, the next {end - start} samples and the copy "
+                          f"of the file each write makes need {need / 1e6:.2f} MB",
+                          str(self.path))
+
+    def _fitting(self, start: int, end: int) -> int:
+        """The last block boundary between `start` and `end` up to which the samples fit
+        on the disk (`end` itself when all fit; `start` when not one block does)."""
+        need, free = self._space(start, end)
+        if need <= free:
+            return end
+        upto = (end // self.block) * self.block
+        while upto > start and self._space(start, upto)[0] > free:
+            upto -= self.block
+        return max(upto, start)
+
+    def _space(self, start: int, end: int) -> tuple[int, int]:
+        """(bytes the samples start..end need at most, bytes free) in the output folder."""
         folder = self.path.parent
         if not folder.is_dir():
             raise FileNotFoundError(errno.ENOENT, "the output folder no longer exists",
@@ -335,24 +408,22 @@ class RunWriter:
         string_row = 8 + self.n_nodes * sum(
             np.dtype(node_dtype(name)).itemsize for name, *_ in NODE_CHANNELS)
         string_new = self.string_rows(end) - self.string_rows(start)
-        need = (end - start) * scalar_bytes + string_new * string_row + self.SPACE_RESERVE
-        free = shutil.disk_usage(folder).free
-        if free < need:
-            raise OSError(errno.ENOSPC,
-                          f"No space left on device: {free / 1e6:.2f} MB free in {folder}, "
-                          f"the next {end - start} samples need {need / 1e6:.2f} MB",
-                          str(self.path))
+        # + the copy of the file each write makes (output_guard.rewrite_atomically)
+        need = ((end - start) * scalar_bytes + string_new * string_row + self.SPACE_RESERVE
+                + self.path.stat().st_size)
+        return need, shutil.disk_usage(folder).free
 
     def finish(self, complete: bool, attrs: dict) -> None:
-        """Write the samples still in memory, then the closing attributes. When the disk
-        cannot take those samples the attributes are written all the same: the file ends
-        at the last whole block."""
+        """Write the samples still in memory with the closing attributes, in one atomic
+        rewrite. When the disk cannot take those samples (nor a copy of the file), the
+        attributes are written in place all the same: the file ends at its last write."""
+        closing = dict(attrs, complete=bool(complete))
         try:
-            self._write(self.rows)
+            self._write(self.rows, closing)
+            return
         except OSError as exc:
             if exc.errno != errno.ENOSPC:
                 raise
         with output_guard.open_own(self.path, self.identity) as f:
-            for key, value in attrs.items():
+            for key, value in closing.items():
                 f.attrs[key] = value if not isinstance(value, (dict, list)) else json.dumps(value)
-            f.attrs["complete"] = bool(complete)

@@ -1,21 +1,27 @@
-"""Who may write a run's output file, and whether the file is still the run's own.
+"""Who may write a run's output file, whether the file is still the run's own, and how
+it is updated so that a killed process never leaves it half-written.
 
-drillsim.output appends each chunk by reopening the file by name (so a killed process
-leaves a closed, consistent file). That opens three holes, closed here:
+drillsim.output never modifies the run's file in place: each write copies the file to
+an unnamed file in the same folder, appends there, and renames the copy over the
+original (rewrite_atomically). A process killed at any moment, even by SIGKILL, leaves
+at the output path either the file before the write or the file after it, both closed
+and consistent. That opens four holes, closed here:
 
 - Two runs on the same `-o`: the first to start holds an exclusive lock for its whole
   life, on a separate lock file next to the output (`.NAME.lock`, holding its pid, host
   and start time). A second run is refused (OutputError, exit 2) and told which run
   holds it. The lock is flock(2): the kernel drops it when the holder dies, even by
   SIGKILL, so a stale lock file never blocks a later run.
-- Readers: the output itself is never locked, and the writer opens it with HDF5 file
-  locking off, so a reader (h5py.File(path) with HDF5's own locking, a viewer) can hold
-  the file open while the run writes; it cannot break the writer's lock, which is not
-  on the file it opens.
-- A file replaced or recreated under the run: the writer remembers the (device, inode)
-  of the file it created and checks the file HDF5 actually opened (its descriptor) at
-  every append; a foreign file raises OutputReplaced (exit 3) before anything is
-  written to it.
+- Readers: the output itself is never locked, and the writer opens its copy with HDF5
+  file locking off, so a reader (h5py.File(path) with HDF5's own locking, a viewer) can
+  hold the file open while the run writes; the reader keeps the version it opened.
+- A file replaced, recreated or deleted under the run: the writer remembers the
+  (device, inode) of the file it last published and checks it before copying and again
+  just before the rename; a foreign file raises OutputReplaced and a deleted one
+  FileNotFoundError (exit 3), and neither is overwritten or created anew.
+- Temporary files: the copy is made with O_TMPFILE where the system has it (Linux), so
+  it has no name until the instant before the rename; elsewhere it is a hidden
+  `.NAME.*.part` created with O_EXCL, removed when the write fails.
 
 Paths: `--overwrite` replaces only a regular file (never a device, a FIFO or a folder),
 and the helper files are created with O_EXCL | O_NOFOLLOW, so a planted symlink cannot
@@ -116,6 +122,137 @@ def open_own(path: Path, identity: tuple[int, int] | None, mode: str = "r+"):
                              "(another program wrote a file of that name); nothing more "
                              "was written to it, and the run's own file is gone", str(path))
     return f
+
+
+_FICLONE = 0x40049409  # ioctl(2): share the source's extents (btrfs, XFS): a copy in O(1)
+
+
+def _copy_bytes(src: int, dst: int, size: int) -> None:
+    """Copy `size` bytes of descriptor `src` to `dst` (both at offset 0): a reflink where
+    the file system has one, else copy_file_range / sendfile in the kernel, else read and
+    write."""
+    try:
+        import fcntl
+
+        fcntl.ioctl(dst, _FICLONE, src)
+        return
+    except (OSError, ImportError):
+        pass
+    done = 0
+    copy = getattr(os, "copy_file_range", None)
+    while done < size:
+        try:
+            if copy is not None:
+                n = copy(src, dst, size - done, done, done)
+            else:
+                n = os.sendfile(dst, src, done, size - done)
+        except OSError as exc:
+            if exc.errno not in (errno.EXDEV, errno.EINVAL, errno.ENOSYS, errno.EOPNOTSUPP):
+                raise
+            copy = None
+            n = _copy_by_hand(src, dst, done, size)
+        if n == 0:
+            raise OSError(errno.EIO, "the output file shrank while it was copied")
+        done += n
+
+
+def _copy_by_hand(src: int, dst: int, start: int, size: int) -> int:
+    done = start
+    while done < size:
+        data = os.pread(src, min(1 << 20, size - done), done)
+        if not data:
+            break
+        os.pwrite(dst, data, done)
+        done += len(data)
+    return done - start
+
+
+def _own_or_raise(path: Path, identity: tuple[int, int] | None, found) -> None:
+    if identity is not None and found != tuple(identity):
+        raise OutputReplaced(errno.ESTALE, "the output file was replaced during the run "
+                             "(another program wrote a file of that name); nothing more "
+                             "was written to it, and the run's own file is gone", str(path))
+
+
+def _deleted(path: Path) -> FileNotFoundError:
+    return FileNotFoundError(errno.ENOENT, "the output file was deleted during the run",
+                             str(path))
+
+
+def rewrite_atomically(path: Path, identity: tuple[int, int] | None, edit) -> tuple[int, int]:
+    """Apply `edit(h5py_file)` to a copy of the run's file and rename the copy over it;
+    returns the (device, inode) of the file now at `path`.
+
+    The copy is opened by h5py through a Python file object (the descriptor of an unnamed
+    O_TMPFILE file has no path HDF5 could reopen). The rename is the only step that
+    changes `path`, so the file there is whole at every instant. Before the copy and
+    just before the rename the file at `path` must still be the run's own (`identity`):
+    OutputReplaced if it was replaced, FileNotFoundError if deleted; then nothing is
+    published. Failures leave `path` as it was."""
+    import h5py
+
+    path = Path(path)
+    folder = path.parent if str(path.parent) else Path(".")
+    try:
+        src = os.open(path, os.O_RDONLY | _NOFOLLOW | _CLOEXEC)
+    except FileNotFoundError:
+        raise _deleted(path) from None
+    named: Path | None = None
+    try:
+        _own_or_raise(path, identity, _fd_identity(src))
+        size = os.fstat(src).st_size
+        try:
+            fd = os.open(folder, os.O_TMPFILE | os.O_RDWR | _CLOEXEC, 0o644)
+        except (AttributeError, OSError):  # no O_TMPFILE here: a hidden named copy
+            named = create_exclusive(folder, f".{path.name}.", ".part")
+            fd = os.open(named, os.O_RDWR | _NOFOLLOW | _CLOEXEC)
+        try:
+            _copy_bytes(src, fd, size)
+        except BaseException:
+            os.close(fd)
+            raise
+    except BaseException:
+        os.close(src)
+        if named is not None:
+            named.unlink(missing_ok=True)
+        raise
+    os.close(src)
+    try:
+        with os.fdopen(os.dup(fd), "r+b", buffering=0) as handle:
+            with h5py.File(handle, "r+") as f:
+                edit(f)
+        try:
+            current = identity_of(path)
+        except FileNotFoundError:
+            raise _deleted(path) from None
+        _own_or_raise(path, identity, current)
+        if named is None:  # give the unnamed copy a name, then rename it over the file
+            named = _link_unnamed(fd, folder, path.name)
+        os.replace(named, path)
+        named = None
+        return _fd_identity(fd)
+    finally:
+        os.close(fd)
+        if named is not None:
+            named.unlink(missing_ok=True)
+
+
+def _link_unnamed(fd: int, folder: Path, name: str) -> Path:
+    """A hidden name in `folder` for the O_TMPFILE file `fd` (linkat through /proc)."""
+    # linkat(2) with AT_SYMLINK_FOLLOW: CPython calls it only when given a dir_fd (plain
+    # link(2) would link the /proc symlink itself)
+    fds = os.open("/proc/self/fd", os.O_RDONLY | os.O_DIRECTORY | _CLOEXEC)
+    try:
+        for _ in range(100):
+            candidate = folder / f".{name}.{os.urandom(6).hex()}.part"
+            try:
+                os.link(str(fd), candidate, src_dir_fd=fds, follow_symlinks=True)
+            except FileExistsError:
+                continue
+            return candidate
+    finally:
+        os.close(fds)
+    raise FileExistsError(errno.EEXIST, "no free temporary name", str(folder))
 
 
 # --------------------------------------------------------------------------- the lock
