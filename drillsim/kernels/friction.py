@@ -23,6 +23,11 @@ springs/dampers to ground whose explicit force is already in P (the bit contact,
 bit-torque slope): P is corrected to P - kx h u' - cx (u' - u), i.e. the spring is
 taken at the new position and the damper at the new velocity.
 
+The element's functions are inline pieces (`@kernel(inline=True)`): spliced into the
+node loop of each integrator. As called kernels, their friction-state array argument
+cost a reference-count update per node and step; inline, a step of the shipped
+horizontal well costs 39 instead of 60 ns per node (scripts/bench.py).
+
 `smooth_friction_direction` is the smooth (tanh) kinetic law of the LSODA path
 (MODEL.md 3.4), without asperity or static friction.
 
@@ -56,14 +61,14 @@ STICK = 0.0
 SLIP = 1.0
 
 
-@kernel
+@kernel(inline=True)
 def _implicit_velocity(m, u, P, h, k, c, kx, cx, q):
     # m (u' - u)/h = P - k (q + h u') - c u' - kx h u' - cx (u' - u)
     # (P already holds -kx x - cx u explicitly, so the damper correction is -cx (u' - u))
     return (m * u + h * (P - k * q + cx * u)) / (m + h * (c + cx) + h * h * (k + kx))
 
 
-@kernel
+@kernel(inline=True)
 def contact_1d(u, P, m, h, N, mu_s, mu_k, delta0, zeta, v_b, kx, cx, fs, j, iq, imode, iarmed, ig):
     """One direction of the element for one step (independent coupling, or 1-D tests).
 
@@ -121,7 +126,7 @@ def contact_1d(u, P, m, h, N, mu_s, mu_k, delta0, zeta, v_b, kx, cx, fs, j, iq, 
     return u_new, F
 
 
-@kernel
+@kernel(inline=True)
 def contact_2d(u_ax, u_tan, P_ax, P_tan, m_ax, m_tan, h, N, mu_s, mu_k, delta0, zeta, v_b,
                kx_ax, cx_ax, kx_tan, cx_tan, fs, j):
     """Resultant-velocity element (MODEL.md 1.3) for one contact and one step.
@@ -196,7 +201,7 @@ def contact_2d(u_ax, u_tan, P_ax, P_tan, m_ax, m_tan, h, N, mu_s, mu_k, delta0, 
     return ua, ut, Fa, Ft
 
 
-@kernel
+@kernel(inline=True)
 def contact_independent(u_ax, u_tan, P_ax, P_tan, m_ax, m_tan, h, N, mu_s, mu_k_ax, mu_k_tan,
                         delta0, zeta, v_b, kx_ax, cx_ax, kx_tan, cx_tan, fs, j):
     """Two independent 1-D elements, each with the full mu N (MODEL.md 1.3 alternative);
@@ -208,7 +213,7 @@ def contact_independent(u_ax, u_tan, P_ax, P_tan, m_ax, m_tan, h, N, mu_s, mu_k_
     return ua, ut, Fa, Ft
 
 
-@kernel
+@kernel(inline=True)
 def smooth_friction_direction(u_ax, u_tan, v_s, independent):
     """(g_ax, g_tan) with F = mu_k N g: the smooth friction of the LSODA path (MODEL.md
     3.4) as a fraction of mu_k N; no asperity, no static friction.
