@@ -359,7 +359,8 @@ def _run(loaded, output: Path, progress, duration, stop: _StopSignals,
             if runner is not None:  # a chunk ends on the boundary of its phase
                 m = min(m, runner.samples_left(done) or m)
             t_chunk = _time.perf_counter()
-            chunk = solver.run_chunk(m)
+            # the along-string channels only at the samples the writer keeps
+            chunk = solver.run_chunk(m, node_rows=(writer.rows, writer.every))
             computed = _time.perf_counter() - t_chunk
             write(chunk)
             done += len(chunk.time)

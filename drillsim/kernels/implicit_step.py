@@ -567,7 +567,7 @@ def implicit_step(y, fs, NP, SP, E, t, h, f, tau, v_old, w_old, aux, wk):
 
 @kernel(nogil=True)
 def advance_implicit(y, fs, NP, SP, E, k0, h, n_samples, every, out, onode, aux, energy,
-                     stop):
+                     stop, row0, node_every):
     """`step.advance` with `implicit_step`: n_samples * every steps from step k0, a sample
     every `every` steps; same outputs, status codes and stop flag."""
     n = NP.shape[1]
@@ -585,7 +585,7 @@ def advance_implicit(y, fs, NP, SP, E, k0, h, n_samples, every, out, onode, aux,
                 return s, 2, -1
         aux[A_AG] = agitator_force_at(k * h, SP)
         sample_springs(y, NP, SP, f, tau, aux)
-        record(y, fs, NP, SP, f, tau, aux, out, onode, s)
+        record(y, fs, NP, SP, f, tau, aux, out, onode, s, (row0 + s) % node_every == 0)
         for k_e in range(E.shape[0]):
             energy[s, k_e] = E[k_e]
         energy[s, E.shape[0]] = mechanical_energy(y, NP, SP)

@@ -452,7 +452,7 @@ def outputs(t, y, NP, SP, out_col, onode_col):
             fs[i, F_TAN] = NP[NP_MUK, i] * N * g[i, 1]
     out = np.empty((N_OUT, 1))
     onode = np.empty((N_ONODE, 1, n))
-    record(yy, fs, NP, SP, f, tau, aux, out, onode, 0)
+    record(yy, fs, NP, SP, f, tau, aux, out, onode, 0, True)
     for k in range(N_OUT):
         out_col[k] = out[k, 0]
     for k in range(N_ONODE):

@@ -79,8 +79,10 @@ from drillsim.layout import (
 
 
 @kernel
-def record(y, fs, NP, SP, f, tau, aux, out, onode, s):
-    """Store output sample s (instantaneous values at the end of the last step)."""
+def record(y, fs, NP, SP, f, tau, aux, out, onode, s, nodes):
+    """Store output sample s (instantaneous values at the end of the last step); the
+    along-string channels (onode) only if `nodes` (the writer keeps them only every
+    `string_interval`, and they cost a node loop with the normal force and friction)."""
     n = NP.shape[1]
     b = 4 * n
     motor = SP[SP_MOTOR] != MOTOR_NONE
@@ -99,6 +101,8 @@ def record(y, fs, NP, SP, f, tau, aux, out, onode, s):
     out[O_ROTOR_REL, s] = (y[b + W_ROTOR] - y[4 * n - 1]) if motor else 0.0
     out[O_CONTACT, s] = aux[A_CONTACT]
     out[O_PENETRATION, s] = y[n - 1] - y[b + X_ROCK]
+    if not nodes:
+        return
     wall = wall_parameters(SP)
     for i in range(n):
         N = wall_normal_force(wall, f[i], f[i + 1], NP[NP_W, i], NP[NP_SIN, i], NP[NP_DINC, i],

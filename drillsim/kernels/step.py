@@ -454,7 +454,8 @@ STOP_CHECK_MASK = 4095
 
 
 @kernel(nogil=True)
-def advance(y, fs, NP, SP, E, k0, h, n_samples, every, out, onode, aux, energy, stop):
+def advance(y, fs, NP, SP, E, k0, h, n_samples, every, out, onode, aux, energy, stop,
+            row0, node_every):
     """Run n_samples * every steps from step number k0, a sample every `every` steps.
 
     Time is (k0 + k) h from the global step count, so the result does not depend on how
@@ -463,6 +464,10 @@ def advance(y, fs, NP, SP, E, k0, h, n_samples, every, out, onode, aux, energy, 
 
     energy (n_samples, N_E + 1): the cumulative work terms E and, last, the mechanical
     energy at each sample.
+
+    row0, node_every: the along-string channels (onode) are recorded only for the
+    samples whose row (row0 + s, the writer's count) is a multiple of node_every (the
+    others stay zero); row0 = 0, node_every = 1 records every sample.
 
     stop (1,) int64: checked every STOP_CHECK_MASK + 1 steps; non-zero ends the chunk at
     once (the signal handler sets it while this runs in a worker thread), so a sample of
@@ -487,7 +492,7 @@ def advance(y, fs, NP, SP, E, k0, h, n_samples, every, out, onode, aux, energy, 
         # the agitator force at the sample time; spring forces at the sampled state
         aux[A_AG] = agitator_force_at(k * h, SP)
         sample_springs(y, NP, SP, f, tau, aux)
-        record(y, fs, NP, SP, f, tau, aux, out, onode, s)
+        record(y, fs, NP, SP, f, tau, aux, out, onode, s, (row0 + s) % node_every == 0)
         for k_e in range(E.shape[0]):
             energy[s, k_e] = E[k_e]
         energy[s, E.shape[0]] = mechanical_energy(y, NP, SP)

@@ -47,7 +47,10 @@ class FixedStepSolver:
     def sample_interval(self) -> float:
         return self.dt * self.every
 
-    def run_chunk(self, n_samples: int) -> Chunk:
+    def run_chunk(self, n_samples: int, node_rows: tuple[int, int] = (0, 1)) -> Chunk:
+        """The next n_samples samples. node_rows = (row of the first, every): the
+        along-string channels are computed only for rows that are multiples of every
+        (the samples the writer keeps); the default computes them for every sample."""
         n = self.model.n
         out = np.zeros((L.N_OUT, n_samples))
         onode = np.zeros((L.N_ONODE, n_samples, n))
@@ -55,7 +58,8 @@ class FixedStepSolver:
         k0 = self.samples_done * self.every  # global step number of the chunk's start
         written, status, node = _in_worker_thread(
             advance, self.y, self.fs, self.model.NP, self.model.SP, self.E, k0, self.dt,
-            n_samples, self.every, out, onode, self.aux, energy, self.stop_flag)
+            n_samples, self.every, out, onode, self.aux, energy, self.stop_flag,
+            int(node_rows[0]), max(1, int(node_rows[1])))
         start = self.samples_done
         self.samples_done += written
         time = ((np.arange(start, start + written) + 1) * self.every) * self.dt
@@ -97,7 +101,7 @@ class FixedStepSolver:
         aux = self.aux.copy()
         aux[L.A_WOB] = self.model.static_wob
         sample_springs(self.y, self.model.NP, self.model.SP, f, tau, aux)
-        record(self.y, self.fs, self.model.NP, self.model.SP, f, tau, aux, out, onode, 0)
+        record(self.y, self.fs, self.model.NP, self.model.SP, f, tau, aux, out, onode, 0, True)
         energy = np.zeros((1, L.N_E + 1))
         energy[0, -1] = mechanical_energy(self.y, self.model.NP, self.model.SP)
         return Chunk(np.zeros(1), out, onode, energy, 0, 0)
@@ -119,7 +123,7 @@ class FixedStepSolver:
         aux = self.aux.copy()
         aux[L.A_AG] = agitator_force_at(k * self.dt, SP)
         sample_springs(self.y, NP, SP, f, tau, aux)
-        record(self.y, self.fs, NP, SP, f, tau, aux, out, onode, 0)
+        record(self.y, self.fs, NP, SP, f, tau, aux, out, onode, 0, True)
         energy = np.zeros((1, L.N_E + 1))
         energy[0, :L.N_E] = self.E
         energy[0, -1] = mechanical_energy(self.y, NP, SP)

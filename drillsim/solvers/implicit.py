@@ -18,7 +18,7 @@ from drillsim.solvers.fixed import Chunk, FixedStepSolver, _in_worker_thread
 class ImplicitSolver(FixedStepSolver):
     name = "implicit"
 
-    def run_chunk(self, n_samples: int) -> Chunk:
+    def run_chunk(self, n_samples: int, node_rows: tuple[int, int] = (0, 1)) -> Chunk:
         n = self.model.n
         out = np.zeros((L.N_OUT, n_samples))
         onode = np.zeros((L.N_ONODE, n_samples, n))
@@ -26,7 +26,8 @@ class ImplicitSolver(FixedStepSolver):
         k0 = self.samples_done * self.every
         written, status, node = _in_worker_thread(
             advance_implicit, self.y, self.fs, self.model.NP, self.model.SP, self.E, k0,
-            self.dt, n_samples, self.every, out, onode, self.aux, energy, self.stop_flag)
+            self.dt, n_samples, self.every, out, onode, self.aux, energy, self.stop_flag,
+            int(node_rows[0]), max(1, int(node_rows[1])))
         start = self.samples_done
         self.samples_done += written
         time = ((np.arange(start, start + written) + 1) * self.every) * self.dt

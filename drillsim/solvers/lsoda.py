@@ -318,8 +318,9 @@ class LsodaSolver:
         i = int(self.perm[bad[0]])
         return i % self.n if i < 4 * self.n else -1
 
-    def run_chunk(self, n_samples: int) -> Chunk:
-        """Advance to the next n_samples sample times.
+    def run_chunk(self, n_samples: int, node_rows: tuple[int, int] = (0, 1)) -> Chunk:
+        """Advance to the next n_samples sample times (every along-string channel is
+        recorded: `node_rows`, the fixed step's saving, does not apply here).
 
         status 1 with the samples before the failure when LSODA fails or the state
         becomes non-finite (the reason in `self.message`).

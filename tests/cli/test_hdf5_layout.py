@@ -293,9 +293,9 @@ def test_memory_does_not_grow_with_duration(tmp_path, monkeypatch):
     events = []  # ("compute", m) and ("write", m) in the order they happen
     real_chunk, real_append = FixedStepSolver.run_chunk, output.RunWriter.append
 
-    def run_chunk(self, m):
+    def run_chunk(self, m, **kw):
         events.append(("compute", m))
-        return real_chunk(self, m)
+        return real_chunk(self, m, **kw)
 
     def append(self, time, *rest):
         events.append(("write", len(time)))
