@@ -130,10 +130,41 @@ def validate(plan: PlanLike, overrides: Sequence[str] | None = None) -> dict:
         "stable_time_step": limit.stable_time_step,
         "default_time_step": limit.default_dt,
         **_step_of_run(plan, model, limit),
+        **_step_setter(loaded, bundle, limit),
         "buckling": buckling,
         **resolved_variants(plan),
         "warnings": absurd,  # physically absurd but valid inputs (drillsim.plausibility)
     }
+
+
+def _step_setter(loaded, bundle, limit) -> dict:
+    """What sets the stable step: `step_set_by` (the component of the stiffest segment:
+    index, type, name, length in m); and where that component is shorter than
+    segment_length and lumping is off, `lumped_stable_time_step` (s), the limit with
+    simulation.lump_short_components: true (drillsim.lumping), else None."""
+    from drillsim.stability import stiffest_segment
+
+    plan = loaded.plan
+    i = stiffest_segment(bundle)
+    index = int(bundle.component_index[i])
+    component = plan.string[index]
+    length = float(getattr(component, "length", None) or bundle.length[i])
+    setter = {"index": index, "type": component.type,
+              "name": getattr(component, "name", None), "length": length}
+    lumped = None
+    sim = plan.simulation
+    if (not sim.lump_short_components and sim.integrator.method == "fixed"
+            and length < sim.segment_length):
+        try:
+            _, other = _bundle(load(loaded.path, list(loaded.overrides)
+                                    + ["simulation.lump_short_components=true"]))
+            lumped = step_limit(other, plan.rig.hook_mass, plan.rig.drill_line_stiffness,
+                                sim.material_damping_ratio).stable_time_step
+        except (ConfigError, ValueError, AttributeError, TypeError):
+            lumped = None  # the hint is optional: a plan that cannot be lumped gets none
+        if lumped is not None and lumped <= limit.stable_time_step * 1.01:
+            lumped = None  # lumping would not lengthen the step
+    return {"step_set_by": setter, "lumped_stable_time_step": lumped}
 
 
 def _step_of_run(plan, model, limit) -> dict:

@@ -49,6 +49,7 @@ def format_validation(data: dict) -> str:
         f"  stable time step    {data['stable_time_step'] * 1e3:.3f} ms "
         f"(default dt {data['default_time_step'] * 1e3:.3f} ms)",
         *step_lines(data),
+        *lumping_hint(data),
     ]
     if "buckling" in data:
         lines += ["  " + line for line in
@@ -83,6 +84,21 @@ def step_lines(data: dict) -> list[str]:
             f"                      (the largest step <= {why}",
             "                      that divides simulation.output.interval, so that every",
             "                      stored sample falls on a step)"]
+
+
+def lumping_hint(data: dict) -> list[str]:
+    """A hint when a component shorter than the segments sets the stable step and
+    lumping would lengthen it (api.validate's step_set_by, lumped_stable_time_step)."""
+    lumped = data.get("lumped_stable_time_step")
+    setter = data.get("step_set_by")
+    if not lumped or not setter:
+        return []
+    label = setter["type"] + (f" '{setter['name']}'" if setter.get("name") else "")
+    return [f"  hint                the {setter['length']:.3g} m {label} (string[{setter['index']}]) "
+            "sets the stable step;",
+            f"                      simulation.lump_short_components: true gives "
+            f"{lumped * 1e3:.3f} ms",
+            "                      (accuracy: docs/verification/lumping.md)"]
 
 
 def register(app: typer.Typer) -> None:

@@ -74,3 +74,28 @@ def test_implicit_step_is_explained_and_is_the_one_run_takes(tmp_path):
     data = validate_json(*implicit, "--set", "simulation.integrator.dt=0.004")
     assert data["time_step_source"] == "requested"
     assert data["run_time_step"] == pytest.approx(0.01 / 3, rel=1e-12)
+
+
+def test_a_short_component_that_sets_the_step_gets_the_lumping_hint():
+    """The 6 m agitator of the 30 m mesh sets the stable step (issue 16): validate names
+    it and gives the step with lump_short_components, which the lumped plan then has."""
+    data = validate_json()
+    setter = data["step_set_by"]
+    assert setter["type"] == "agitator" and setter["length"] == pytest.approx(6.0)
+    lumped = data["lumped_stable_time_step"]
+    assert lumped > 3 * data["stable_time_step"]
+    text = invoke_cli(["validate", HORIZONTAL]).stdout
+    assert "the 6 m agitator (string[3]) sets the stable step" in text
+    assert f"simulation.lump_short_components: true gives {lumped * 1e3:.3f} ms" in text
+    assert max(len(line) for line in text.splitlines()) <= 80
+    # lumped: no hint, and the stable step is the one the hint announced
+    on = validate_json("--set", "simulation.lump_short_components=true")
+    assert on["lumped_stable_time_step"] is None
+    assert on["stable_time_step"] == pytest.approx(lumped, rel=1e-12)
+    assert "hint" not in invoke_cli(["validate", HORIZONTAL, "--set",
+                                     "simulation.lump_short_components=true"]).stdout
+
+
+def test_no_hint_where_the_segments_set_the_step():
+    data = json.loads(invoke_cli(["validate", CONFIGS / "vertical_well.yaml", "--json"]).stdout)
+    assert data["lumped_stable_time_step"] is None
