@@ -154,6 +154,10 @@ class RunWriter:
     pending_bytes: int = 0
     last_write: float = field(default_factory=_time.monotonic)
     write_cost: float = 0.0  # wall seconds of the last write
+    taken: int = 0  # output samples handed to a write (written, or in flight)
+    failed: bool = False  # a write failed: the file ends at its last good write
+    _io: object = None  # the writer thread (concurrent.futures executor), made on demand
+    _inflight: object = None  # the write in flight (a Future)
 
     @classmethod
     def create(cls, path: Path, md_nodes: np.ndarray, config_yaml: str, resolved: dict,
@@ -281,6 +285,7 @@ class RunWriter:
         m = len(time)
         if m == 0:
             return
+        self._reap(wait=False)  # the error of the last write, if it failed
         start = self.rows
         values = {"time": time}
         for group in self._groups():
@@ -306,7 +311,11 @@ class RunWriter:
         self.pending_state = (self.rows, state) if state is not None else None
         self.pending_bytes += sum(np.asarray(v).nbytes for v in values.values())
         if self._due():
-            self._write((self.rows // self.block) * self.block)
+            if self._inflight is not None:
+                if self.pending_bytes < self.PENDING_BYTES_MAX:
+                    return  # the last write is still going: the next append asks again
+                self._reap(wait=True)
+            self._submit((self.rows // self.block) * self.block)
 
     def _due(self) -> bool:
         """Whether the samples in memory should go to the file now: every write copies the
@@ -322,49 +331,92 @@ class RunWriter:
 
     def _write(self, upto: int, attrs: dict | None = None) -> None:
         """Write the pending samples up to output sample `upto` (a block boundary, or the
-        end of the run) and `attrs`, keep the rest in memory. The file is never modified
-        in place: output_guard.rewrite_atomically appends to a copy and renames it over
-        the file, so a kill at any moment leaves the file before or after this write."""
-        start = self.written
-        if upto <= start and attrs is None:
+        end of the run) and `attrs` now, in this thread; keep the rest in memory."""
+        self._publish(self._take(upto, attrs))
+
+    def _submit(self, upto: int) -> None:
+        """Hand the pending samples up to `upto` to the writer thread: the file work
+        (compression, the copy, the rename) then overlaps the next chunk's computation,
+        which runs without the GIL. One write is in flight at a time; its error is
+        raised by the next append or by finish."""
+        from concurrent.futures import ThreadPoolExecutor
+
+        job = self._take(upto, None)
+        if self._io is None:
+            self._io = ThreadPoolExecutor(1, thread_name_prefix="drillsim-writer")
+        self._inflight = self._io.submit(self._publish, job)
+
+    def _reap(self, wait: bool) -> None:
+        """Collect the write in flight (waiting for it if `wait`); raise its error."""
+        if self._inflight is None or not (wait or self._inflight.done()):
             return
+        future, self._inflight = self._inflight, None
+        try:
+            future.result()
+        except BaseException:
+            self.failed = True  # what it held is lost: later writes would leave a gap
+            raise
+
+    def _take(self, upto: int, attrs: dict | None) -> dict:
+        """Move the samples from the last taken one to `upto` (and the solver state at
+        `upto`, and `attrs`) out of memory into a write job."""
+        start = self.taken
         upto = max(upto, start)
+        s_start, s_end = self.string_rows(start), self.string_rows(upto)
+        data = {}
+        for name, parts in self.pending.items():
+            values = np.concatenate(parts) if len(parts) > 1 else parts[0]
+            first, last = (s_start, s_end) if name.startswith("string/") else (start, upto)
+            data[name] = values[:last - first]
+            self.pending[name] = [values[last - first:]]
+        self.pending_bytes = sum(part.nbytes for parts in self.pending.values()
+                                 for part in parts)
+        state = None
+        if self.pending_state is not None and self.pending_state[0] == upto:
+            state, self.pending_state = self.pending_state[1], None
+        self.taken = upto
+        return {"start": start, "upto": upto, "data": data, "state": state, "attrs": attrs}
+
+    def _head(self, job: dict, upto: int) -> dict:
+        """The part of `job` up to output sample `upto` (no state, no attributes)."""
+        s_start, s_end = self.string_rows(job["start"]), self.string_rows(upto)
+        data = {name: values[:(s_end - s_start) if name.startswith("string/")
+                             else (upto - job["start"])]
+                for name, values in job["data"].items()}
+        return {"start": job["start"], "upto": upto, "data": data, "state": None,
+                "attrs": None}
+
+    def _publish(self, job: dict) -> None:
+        """Write a job to the file. The file is never modified in place:
+        output_guard.rewrite_atomically appends to a copy and renames it over the file,
+        so a kill at any moment leaves the file before or after this write."""
+        start, upto = job["start"], job["upto"]
+        if upto <= start and job["attrs"] is None and job["state"] is None:
+            return
         fits = self._fitting(start, upto)
         if fits < upto:  # a nearly full disk: the blocks that fit, then the error
             if fits > start:
-                self._write(fits)
+                self._publish(self._head(job, fits))
             self._check_space(self.written, upto)
         s_start, s_end = self.string_rows(start), self.string_rows(upto)
         t0 = _time.monotonic()
-        written_state = [False]
-        joined = {name: np.concatenate(parts) if len(parts) > 1 else parts[0]
-                  for name, parts in self.pending.items()}
 
         def edit(f) -> None:
-            for name, values in joined.items():
+            for name, values in job["data"].items():
                 first, last = (s_start, s_end) if name.startswith("string/") else (start, upto)
                 if last > first:
                     ds = f[name]
                     ds.resize(last, axis=0)
-                    ds[first:last] = values[:last - first]
-            if self.pending_state is not None and self.pending_state[0] == upto:
+                    ds[first:last] = values
+            if job["state"] is not None:
                 # the solver state at the file's last sample (drillsim.continuation)
                 from drillsim.continuation import write_state
 
-                write_state(f, **self.pending_state[1])
-                written_state[0] = True
-            for key, value in (attrs or {}).items():
+                write_state(f, **job["state"])
+            for key, value in (job["attrs"] or {}).items():
                 f.attrs[key] = value if not isinstance(value, (dict, list)) else json.dumps(value)
 
         self.identity = output_guard.rewrite_atomically(self.path, self.identity, edit)
-        # published: drop what the file now holds
-        for name, values in joined.items():
-            first, last = (s_start, s_end) if name.startswith("string/") else (start, upto)
-            self.pending[name] = [values[last - first:]]
-        self.pending_bytes = sum(part.nbytes for parts in self.pending.values()
-                                 for part in parts)
-        if written_state[0]:
-            self.pending_state = None
         self.written = upto
         self.last_write = _time.monotonic()
         self.write_cost = self.last_write - t0
@@ -413,17 +465,39 @@ class RunWriter:
                 + self.path.stat().st_size)
         return need, shutil.disk_usage(folder).free
 
+    def flush(self) -> None:
+        """Wait for the write in flight and write every sample still in memory (the run
+        loop's end, inside its timing: the wall time of a run includes its writing)."""
+        self._reap(wait=True)
+        self._write(self.rows)
+
     def finish(self, complete: bool, attrs: dict) -> None:
-        """Write the samples still in memory with the closing attributes, in one atomic
-        rewrite. When the disk cannot take those samples (nor a copy of the file), the
-        attributes are written in place all the same: the file ends at its last write."""
+        """Wait for the write in flight, then write the samples still in memory with the
+        closing attributes in one atomic rewrite. When the disk cannot take those
+        samples (nor a copy of the file), or a write in flight failed, the attributes are
+        written in place all the same: the file ends at its last write. The error of a
+        failed write in flight is raised after that."""
         closing = dict(attrs, complete=bool(complete))
+        error = None
         try:
-            self._write(self.rows, closing)
-            return
+            self._reap(wait=True)
         except OSError as exc:
-            if exc.errno != errno.ENOSPC:
-                raise
+            error = exc
+        finally:
+            if self._io is not None:
+                self._io.shutdown(wait=True)
+                self._io = None
+        if error is None and not self.failed:
+            try:
+                self._write(self.rows, closing)
+                return
+            except OSError as exc:
+                if exc.errno != errno.ENOSPC:
+                    raise
+        elif error is not None:
+            closing.update(complete=False, error=closing.get("error") or f"I/O error: {error}")
         with output_guard.open_own(self.path, self.identity) as f:
             for key, value in closing.items():
                 f.attrs[key] = value if not isinstance(value, (dict, list)) else json.dumps(value)
+        if error is not None:
+            raise error

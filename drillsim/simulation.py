@@ -396,6 +396,9 @@ def _run(loaded, output: Path, progress, duration, stop: _StopSignals,
                 chunk_samples = int(min(max(1, rate * chunk_wall_target), 5000, 64 * m))
             if progress is not None:
                 progress(done * interval, duration)
+        # every sample on disk before the clock stops: a run's wall time includes its
+        # writing (the writer thread overlaps it with the computation meanwhile)
+        writer.flush()
     except OSError as exc:
         wall = _time.perf_counter() - wall0
         try:
