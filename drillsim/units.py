@@ -16,10 +16,30 @@ from __future__ import annotations
 
 import math
 import re
+import sys
 import warnings
 from functools import lru_cache
 
-import pint
+
+def _import_pint():
+    """import pint, without the dask it would import for its dask-array support (pint
+    .compat does `from dask import array` when dask is installed, as it is with the
+    [cluster] extra; drillsim never gives pint a dask array). Hiding dask for that one
+    import saves 0.13 s of every command's start; dask imports normally afterwards, and
+    if it is loaded already pint sees it as usual."""
+    if "dask" in sys.modules:
+        import pint
+        return pint
+    sys.modules["dask"] = None  # `import dask` raises ImportError while this is set
+    try:
+        import pint
+    finally:
+        if sys.modules.get("dask", 0) is None:
+            del sys.modules["dask"]
+    return pint
+
+
+pint = _import_pint()
 
 # --------------------------------------------------------------------------- factors
 # rad per deg:  a [rad] = a [deg] * pi / 180
