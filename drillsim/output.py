@@ -27,9 +27,9 @@ leaves at the output path a closed, consistent file, either the one before the w
 the one after it, with complete = false. (Appending in place cannot promise that: HDF5
 writes its index and superblock when the file is closed, and a kill in between left a
 file h5py could not open.) Because each write copies the file, writes are spaced by
-wall time (CHECKPOINT_SECONDS, and at most CHECKPOINT_COST_FRACTION of the run's wall
-time); the samples in between wait in memory (at most PENDING_BYTES_MAX), so a SIGKILL
-loses at most the samples of the last second or so of wall time; every orderly end
+wall time (CHECKPOINT_SECONDS, and their copying at most CHECKPOINT_COST_FRACTION of
+the run's wall time); the samples in between wait in memory (at most PENDING_BYTES_MAX), so a SIGKILL
+loses at most the samples of the last quarter second or so of wall time; every orderly end
 (complete, SIGINT/SIGTERM, a failure) writes them with the closing attributes. Samples
 are written in whole blocks of `block` rows (about 1000 samples, one compressed HDF5
 chunk of every dataset), each chunk once, so the file holds no dead space. The empty
@@ -46,6 +46,7 @@ import json
 import os
 import shutil
 import time as _time
+import zlib
 from dataclasses import dataclass, field
 from datetime import datetime, timezone
 from pathlib import Path
@@ -120,6 +121,37 @@ def node_dtype(name: str) -> str:
     return "i1" if name in INT8_NODE_CHANNELS else "f4"
 
 
+def write_chunks(ds, first: int, values: np.ndarray) -> None:
+    """ds[first:first + len(values)] = values, written as whole compressed chunks.
+
+    The chunks are compressed here, as HDF5's filters would (shuffle, then deflate at
+    COMPRESSION's level), and written with H5Dwrite_chunk: zlib releases the GIL while it
+    compresses, HDF5's own filters do not, so a write in the writer thread no longer
+    stalls the run loop. Values are converted to the dataset's type first (float64 ->
+    float32 rounds to nearest, as HDF5's conversion). Falls back to a plain write when
+    `first` is not on a chunk boundary or the dataset is not filtered that way."""
+    chunk = ds.chunks[0] if ds.chunks else 0
+    filters = ds._filters
+    if (not chunk or first % chunk or set(filters) != {"shuffle", "gzip"}
+            or ds.dtype.kind != "f"):
+        ds[first:first + len(values)] = values
+        return
+    level = COMPRESSION["compression_opts"]
+    data = np.ascontiguousarray(values, dtype=ds.dtype)
+    itemsize = data.dtype.itemsize
+    trailing = (0,) * (data.ndim - 1)
+    for start in range(0, len(data), chunk):
+        piece = data[start:start + chunk]
+        if len(piece) < chunk:  # the last, partial chunk: HDF5 stores whole chunks
+            full = np.zeros((chunk,) + data.shape[1:], dtype=data.dtype)
+            full[:len(piece)] = piece
+            piece = full
+        # shuffle: byte k of every element together, then deflate
+        shuffled = np.ascontiguousarray(
+            piece.reshape(-1).view(np.uint8).reshape(-1, itemsize).T).tobytes()
+        ds.id.write_direct_chunk((first + start,) + trailing, zlib.compress(shuffled, level))
+
+
 @dataclass
 class RunWriter:
     """Writes the samples of a run to an HDF5 file in whole blocks, opening it only for
@@ -145,15 +177,15 @@ class RunWriter:
     # left free on the disk after every write, for the closing attributes (the error,
     # the energy audit) and the metadata a write adds
     SPACE_RESERVE = 512 * 1024
-    # writes (each a copy of the file, see _write) at most once per this many wall
-    # seconds, and no more than this fraction of the wall time; a SIGKILL loses at most
-    # the samples since the last write
-    CHECKPOINT_SECONDS = 1.0
+    # writes (each a copy of the file, see _publish) at most once per this many wall
+    # seconds, and their copying no more than this fraction of the wall time; a SIGKILL
+    # loses at most the samples since the last write
+    CHECKPOINT_SECONDS = 0.25
     CHECKPOINT_COST_FRACTION = 0.05
     PENDING_BYTES_MAX = 64 * 1024 * 1024  # samples in memory that force a write
     pending_bytes: int = 0
     last_write: float = field(default_factory=_time.monotonic)
-    write_cost: float = 0.0  # wall seconds of the last write
+    copy_cost: float = 0.0  # wall seconds the last write spent copying the file
     taken: int = 0  # output samples handed to a write (written, or in flight)
     failed: bool = False  # a write failed: the file ends at its last good write
     _io: object = None  # the writer thread (concurrent.futures executor), made on demand
@@ -320,13 +352,13 @@ class RunWriter:
     def _due(self) -> bool:
         """Whether the samples in memory should go to the file now: every write copies the
         whole file, so writes are spaced by wall time (at least CHECKPOINT_SECONDS, and
-        at least 1/CHECKPOINT_COST_FRACTION times the last write's cost) and come sooner
-        only when the samples in memory pass PENDING_BYTES_MAX."""
+        at least 1/CHECKPOINT_COST_FRACTION times the last write's copying) and come
+        sooner only when the samples in memory pass PENDING_BYTES_MAX."""
         if self.pending_bytes >= self.PENDING_BYTES_MAX:
             return True
         if self.rows % self.block:  # between block boundaries: the /state would lag
             return False
-        spacing = max(self.CHECKPOINT_SECONDS, self.write_cost / self.CHECKPOINT_COST_FRACTION)
+        spacing = max(self.CHECKPOINT_SECONDS, self.copy_cost / self.CHECKPOINT_COST_FRACTION)
         return _time.monotonic() - self.last_write >= spacing
 
     def _write(self, upto: int, attrs: dict | None = None) -> None:
@@ -399,7 +431,6 @@ class RunWriter:
                 self._publish(self._head(job, fits))
             self._check_space(self.written, upto)
         s_start, s_end = self.string_rows(start), self.string_rows(upto)
-        t0 = _time.monotonic()
 
         def edit(f) -> None:
             for name, values in job["data"].items():
@@ -407,7 +438,7 @@ class RunWriter:
                 if last > first:
                     ds = f[name]
                     ds.resize(last, axis=0)
-                    ds[first:last] = values
+                    write_chunks(ds, first, values)
             if job["state"] is not None:
                 # the solver state at the file's last sample (drillsim.continuation)
                 from drillsim.continuation import write_state
@@ -416,10 +447,10 @@ class RunWriter:
             for key, value in (job["attrs"] or {}).items():
                 f.attrs[key] = value if not isinstance(value, (dict, list)) else json.dumps(value)
 
-        self.identity = output_guard.rewrite_atomically(self.path, self.identity, edit)
+        self.identity, self.copy_cost = output_guard.rewrite_atomically(
+            self.path, self.identity, edit)
         self.written = upto
         self.last_write = _time.monotonic()
-        self.write_cost = self.last_write - t0
 
     def _check_space(self, start: int, end: int) -> None:
         """Raise OSError(ENOSPC) before an append that would not fit on the disk: HDF5

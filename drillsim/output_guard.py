@@ -179,9 +179,9 @@ def _deleted(path: Path) -> FileNotFoundError:
                              str(path))
 
 
-def rewrite_atomically(path: Path, identity: tuple[int, int] | None, edit) -> tuple[int, int]:
+def rewrite_atomically(path: Path, identity: tuple[int, int] | None, edit):
     """Apply `edit(h5py_file)` to a copy of the run's file and rename the copy over it;
-    returns the (device, inode) of the file now at `path`.
+    returns ((device, inode) of the file now at `path`, wall seconds the copy took).
 
     The copy is opened by h5py through a Python file object (the descriptor of an unnamed
     O_TMPFILE file has no path HDF5 could reopen). The rename is the only step that
@@ -206,8 +206,10 @@ def rewrite_atomically(path: Path, identity: tuple[int, int] | None, edit) -> tu
         except (AttributeError, OSError):  # no O_TMPFILE here: a hidden named copy
             named = create_exclusive(folder, f".{path.name}.", ".part")
             fd = os.open(named, os.O_RDWR | _NOFOLLOW | _CLOEXEC)
+        t_copy = time.monotonic()
         try:
             _copy_bytes(src, fd, size)
+            copy_seconds = time.monotonic() - t_copy
         except BaseException:
             os.close(fd)
             raise
@@ -230,7 +232,7 @@ def rewrite_atomically(path: Path, identity: tuple[int, int] | None, edit) -> tu
             named = _link_unnamed(fd, folder, path.name)
         os.replace(named, path)
         named = None
-        return _fd_identity(fd)
+        return _fd_identity(fd), copy_seconds
     finally:
         os.close(fd)
         if named is not None:

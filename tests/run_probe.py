@@ -1,7 +1,7 @@
 """Wait on events of a running `drillsim run`, not on the clock: the output file appears,
 then holds at least N samples (so the run loop has written chunks).
 
-The writer never modifies the file in place: each write (about once a second of wall
+The writer never modifies the file in place: each write (a few times a second of wall
 time) goes to a copy renamed over the file (drillsim/output.py). The probe reads the
 sample count in a separate process, without HDF5 file locking, so it never blocks a
 write; a read that fails for any reason only costs that probe: it answers -1 and the
