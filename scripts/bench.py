@@ -1,9 +1,11 @@
 #!/usr/bin/env python
 """Benchmark of drillsim on this machine; prints the figures the README quotes.
 
-For the shipped horizontal example at 30 m and 10 m segments: nodes, dt, real-time
-factor (simulated seconds per wall second), fixed steps per second and node updates
-per second, peak memory of the run; compile time cold (empty numba cache) and cached;
+For the shipped horizontal example at 30 m and 10 m segments (and drilling with
+`simulation.lump_short_components: true`): nodes, dt, real-time factor (simulated
+seconds per wall second of the run loop, its writing included) and the same per CPU
+second (the writer thread's time included), fixed steps per second and node updates per
+second, peak memory of the run; compile time cold (empty numba cache) and cached;
 wall time of whole CLI commands from a fresh process (validate, torque-drag, a 1 s run);
 torque-drag on 10,000 segments.
 
@@ -244,6 +246,10 @@ def main() -> None:
                 r = json.loads(run_py(RUN_ONE, str(PLAN), seg, str(args.duration), out, mode,
                                       env=env))
                 results[f"seg{seg}_{mode}"] = r
+            # the same string with its short components lumped (validate's hint)
+            r = json.loads(run_py(RUN_ONE, str(PLAN), seg, str(args.duration), out, "drilling",
+                                  LUMPED, env=env))
+            results[f"seg{seg}_drilling_lumped"] = r
         exe = str(Path(sys.executable).parent / "drillsim")
         results["cli_validate_s"] = timed([exe, "validate", str(PLAN)], env)
         results["cli_torque_drag_s"] = timed([exe, "torque-drag", str(PLAN)], env)
@@ -256,14 +262,16 @@ def main() -> None:
     print(f"machine: {results['machine']}")
     print(f"numba compile of the run kernels: cold {results['compile_cold_s']:.1f} s, "
           f"cached {results['compile_cached_s']:.2f} s")
-    print(f"{'case':<34}{'nodes':>6}{'dt ms':>8}{'RT x':>8}{'steps/s':>10}"
-          f"{'ns/node-step':>13}{'mem MB':>8}{'E res':>9}")
+    print(f"{'case':<42}{'nodes':>6}{'dt ms':>8}{'RT x':>7}{'CPU x':>7}{'steps/s':>9}"
+          f"{'ns/node-step':>13}{'mem MB':>7}{'E res':>9}")
     for seg in ("30", "10"):
-        for mode in ("rotating_off_bottom", "drilling"):
+        for mode in ("rotating_off_bottom", "drilling", "drilling_lumped"):
             r = results[f"seg{seg}_{mode}"]
-            print(f"{seg + ' m segments, ' + mode:<34}{r['nodes']:>6}{r['dt'] * 1e3:>8.3f}"
-                  f"{r['realtime_factor']:>8.0f}{r['steps_per_s']:>10.0f}"
-                  f"{r['ns_per_node_step']:>13.1f}{r['peak_memory_mb']:>8.0f}"
+            label = seg + " m segments, " + mode.replace("_lumped", ", lumped")
+            print(f"{label:<42}{r['nodes']:>6}{r['dt'] * 1e3:>8.3f}"
+                  f"{r['realtime_factor']:>7.0f}{r['realtime_factor_cpu']:>7.0f}"
+                  f"{r['steps_per_s']:>9.0f}"
+                  f"{r['ns_per_node_step']:>13.1f}{r['peak_memory_mb']:>7.0f}"
                   f"{r['energy_relative_residual']:>9.1e}")
     print(f"CLI from a fresh process: validate {results['cli_validate_s']:.2f} s, "
           f"torque-drag {results['cli_torque_drag_s']:.2f} s, run of 1 s "
@@ -277,6 +285,7 @@ def main() -> None:
         _print_implicit(results, False, header=False)
 
 
+LUMPED = "simulation.lump_short_components=true"
 SPEED_CASES = [("30", "rotating_off_bottom"), ("30", "drilling"),
                ("10", "rotating_off_bottom"), ("10", "drilling")]
 
