@@ -12,8 +12,10 @@ for a list item it is the start of the item.
 
 from __future__ import annotations
 
+import bisect
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
+from functools import lru_cache
 
 import yaml
 from yaml.constructor import SafeConstructor
@@ -67,7 +69,27 @@ class PositionMap:
 
 
 def _mark(node: Node, line_offset: int = 0) -> tuple[int, int]:
-    return node.start_mark.line + 1 + line_offset, node.start_mark.column + 1
+    line, column = editor_position(node.start_mark)
+    return line + line_offset, column
+
+
+@lru_cache(maxsize=4)
+def _newlines(buffer: str) -> list[int]:
+    return [k for k, char in enumerate(buffer) if char == "\n"]
+
+
+def editor_position(mark) -> tuple[int, int]:
+    """(line, column), 1-based, of a PyYAML mark as an editor shows it: only '\n' breaks
+    a line. PyYAML also breaks lines at NEL (U+0085), LINE SEPARATOR and PARAGRAPH
+    SEPARATOR, which editors show inside a line, so its own line numbers can point
+    past the end of the file."""
+    buffer, index = getattr(mark, "buffer", None), getattr(mark, "index", None)
+    if not isinstance(buffer, str) or index is None:
+        return mark.line + 1, mark.column + 1
+    breaks = _newlines(buffer)
+    before = bisect.bisect_left(breaks, index)  # line breaks before the mark
+    start = breaks[before - 1] + 1 if before else 0
+    return before + 1, index - start + 1
 
 
 def _key_text(node: Node, constructor: SafeConstructor) -> str | None:
@@ -225,8 +247,7 @@ def yaml_error_problem(exc: yaml.YAMLError) -> Problem:
         getattr(exc, "problem", None),
     ]
     text = "; ".join(str(p) for p in parts if p) or str(exc)
-    line = mark.line + 1 if mark is not None else None
-    column = mark.column + 1 if mark is not None else None
+    line, column = editor_position(mark) if mark is not None else (None, None)
     return Problem(path="", message=f"YAML syntax error: {text}", line=line, column=column)
 
 

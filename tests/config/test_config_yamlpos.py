@@ -74,3 +74,21 @@ def test_syntax_errors_have_lines(text, line):
     assert problem.line == line
     assert problem.message.startswith("YAML syntax error")
     assert "x.yaml" in str(info.value)
+
+
+def test_lines_are_counted_as_an_editor_counts_them():
+    """PyYAML also breaks lines at NEL (U+0085) and the Unicode line and paragraph
+    separators; an editor shows them inside a line, so the line of a problem counts only
+    '\\n' (found by tests/hardening/test_fuzz_plans: a key holding NEL put `string` on
+    line 11 of a 10-line file)."""
+    from drillsim.config.loader import load_plan_text
+    from drillsim.errors import ConfigError
+
+    for odd in ("\x85", "\u2028", "\u2029"):
+        text = (f"name: '{odd}x'\ntrajectory: []\nwellbore:\n  ? '{odd} a'\n  : ? '{odd} b'\n"
+                "    : null\nstring: 0\n")
+        with pytest.raises(ConfigError) as caught:
+            load_plan_text(text, "odd.yaml")
+        lines = {p.path: (p.line, p.column) for p in caught.value.problems}
+        assert lines["string"] == (7, 1), lines
+        assert lines["wellbore"] == (3, 1), lines
