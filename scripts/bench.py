@@ -25,11 +25,13 @@ step).
 Side by side (issue 16): `--against REV` exports the git revision REV to a temporary
 folder and runs the speed cases on it and on this tree, interleaved in one invocation
 (best of `--repeats`), with the same plan files (this tree's), each tree with its own
-numba cache, and prints the ratio this/REV.
+numba cache, and prints the ratio this/REV: of the whole run loop (wall and CPU) and of
+the fixed-step kernel alone (the time the loop spends in run_chunk, apart from writing).
 
 Usage:  python scripts/bench.py [--duration 20] [--json]
             [--section all|speed|responsiveness|laws|implicit]
         python scripts/bench.py --against REV [--repeats 3] [--duration 20]
+            [--set KEY=VALUE (this tree)] [--set-both KEY=VALUE]
 Each timed simulation runs in its own process (single core: NUMBA_NUM_THREADS=1).
 """
 
@@ -37,6 +39,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import platform
 import subprocess
@@ -63,12 +66,25 @@ t_load = time.perf_counter()
 short = load_plan(plan, overrides + ["simulation.duration=0.02"])
 simulation.run(short, Path(out), overwrite=True)
 t_compiled = time.perf_counter()
+# the time the run loop spends in the fixed-step kernel (run_chunk), apart from writing
+from drillsim.solvers import fixed as _fixed
+_plain = _fixed.FixedStepSolver.run_chunk
+_in_kernel = [0.0]
+def _timed(self, *args, **kwargs):
+    t = time.perf_counter()
+    try:
+        return _plain(self, *args, **kwargs)
+    finally:
+        _in_kernel[0] += time.perf_counter() - t
+_fixed.FixedStepSolver.run_chunk = _timed
 cpu0 = time.process_time()
 result = simulation.run(loaded, Path(out), overwrite=True)
 cpu = time.process_time() - cpu0
 peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
 model = simulation.prepare(loaded)
+import drillsim as _package
 print(json.dumps({
+    "package": str(Path(_package.__file__).resolve().parent.parent),
     "nodes": result.n_nodes, "dt": result.dt,
     "stable_dt": model_step_limit(model).stable_time_step,
     "simulated": result.simulated_time, "wall": result.wall_time,
@@ -76,6 +92,8 @@ print(json.dumps({
     "steps_per_s": result.simulated_time / result.dt / result.wall_time,
     "node_updates_per_s": result.simulated_time / result.dt / result.wall_time * result.n_nodes,
     "ns_per_node_step": 1e9 * result.wall_time * result.dt / (result.simulated_time * result.n_nodes),
+    # the fixed-step kernel alone (0 for the implicit and LSODA solvers, not timed)
+    "kernel_ns_per_node_step": 1e9 * _in_kernel[0] * result.dt / (result.simulated_time * result.n_nodes),
     "first_call_s": t_compiled - t_load, "import_and_load_s": t_load - t0,
     "peak_memory_mb": peak,
     "cpu_s": cpu, "realtime_factor_cpu": result.simulated_time / cpu,
@@ -108,9 +126,12 @@ print((time.perf_counter() - t0) / 10)
 """
 
 
-def run_py(code: str, *args: str, env: dict | None = None) -> str:
+def run_py(code: str, *args: str, env: dict | None = None, cwd: Path | None = None) -> str:
+    """Run `code` in a fresh interpreter; its last line of output. `python -c` puts the
+    working folder first on sys.path, so a run meant for another tree (PYTHONPATH) must
+    also run in that tree (`cwd`), or it imports this tree's package."""
     proc = subprocess.run([sys.executable, "-c", code, *args], capture_output=True, text=True,
-                          env=env, check=False)
+                          env=env, cwd=cwd, check=False)
     if proc.returncode != 0:
         raise SystemExit(f"benchmark step failed:\n{proc.stderr}")
     return proc.stdout.strip().splitlines()[-1]
@@ -207,10 +228,13 @@ def main() -> None:
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                         help="with --against: a plan override for this tree's runs only "
                         "(a key REV may not know), e.g. simulation.lump_short_components=true")
+    parser.add_argument("--set-both", action="append", default=[], metavar="KEY=VALUE",
+                        help="with --against: a plan override for the runs of both trees")
     args = parser.parse_args()
     env = dict(os.environ, NUMBA_NUM_THREADS="1")
     if args.against:
-        side_by_side(args.against, env, args.duration, args.repeats, args.json, args.set)
+        side_by_side(args.against, env, args.duration, args.repeats, args.json, args.set,
+                     args.set_both)
         return
     results: dict = {"machine": machine(), "duration": args.duration}
     if args.section in ("all", "responsiveness"):
@@ -304,9 +328,11 @@ def export_revision(rev: str, into: Path) -> Path:
 
 
 def side_by_side(rev: str, env: dict, duration: float, repeats: int, as_json: bool,
-                 this_overrides: list[str] | None = None) -> None:
+                 this_overrides: list[str] | None = None,
+                 both_overrides: list[str] | None = None) -> None:
     """The speed cases on this tree and on REV, interleaved, best of `repeats` each;
-    `this_overrides` (KEY=VALUE) apply to this tree's runs only."""
+    `this_overrides` (KEY=VALUE) apply to this tree's runs only, `both_overrides` to
+    both."""
     label = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", rev],
                            capture_output=True, text=True, check=False).stdout.strip() or rev
     with tempfile.TemporaryDirectory() as tmp:
@@ -320,15 +346,20 @@ def side_by_side(rev: str, env: dict, duration: float, repeats: int, as_json: bo
                               NUMBA_CACHE_DIR=str(tmp_path / f"numba-{name}"))
         out = str(tmp_path / "bench.h5")
         best: dict = {}
-        extra = {name: list(this_overrides or []) if name == "this" else [] for name in trees}
+        extra = {name: list(both_overrides or []) + (list(this_overrides or [])
+                                                      if name == "this" else [])
+                 for name in trees}
         for name in trees:  # compile once per tree, outside the timing
-            run_py(RUN_ONE, str(PLAN), "30", "0.05", out, "drilling", *extra[name],
-                   env=envs[name])
+            first = json.loads(run_py(RUN_ONE, str(PLAN), "30", "0.05", out, "drilling",
+                                      *extra[name], env=envs[name], cwd=trees[name]))
+            if Path(first["package"]) != Path(trees[name]).resolve():
+                raise SystemExit(f"the {name} runs imported drillsim from {first['package']}, "
+                                 f"not from {trees[name]}")
         for _ in range(repeats):
             for seg, mode in SPEED_CASES:
                 for name in trees:
                     r = json.loads(run_py(RUN_ONE, str(PLAN), seg, str(duration), out, mode,
-                                          *extra[name], env=envs[name]))
+                                          *extra[name], env=envs[name], cwd=trees[name]))
                     key = (seg, mode, name)
                     if key not in best or r["steps_per_s"] > best[key]["steps_per_s"]:
                         best[key] = dict(r, realtime_factor_cpu=max(
@@ -337,6 +368,10 @@ def side_by_side(rev: str, env: dict, duration: float, repeats: int, as_json: bo
                     else:  # the best CPU figure is kept on its own
                         best[key]["realtime_factor_cpu"] = max(
                             best[key]["realtime_factor_cpu"], r["realtime_factor_cpu"])
+                    # and the fastest kernel of the repeats (ns per node-step)
+                    best[key]["kernel_ns_per_node_step"] = min(
+                        best[key].get("kernel_ns_per_node_step", math.inf),
+                        r["kernel_ns_per_node_step"])
     rows = []
     for seg, mode in SPEED_CASES:
         this, that = best[(seg, mode, "this")], best[(seg, mode, label)]
@@ -346,6 +381,10 @@ def side_by_side(rev: str, env: dict, duration: float, repeats: int, as_json: bo
                      "this_dt": this["dt"], f"{label}_dt": that["dt"],
                      "this_ns_per_node_step": this["ns_per_node_step"],
                      f"{label}_ns_per_node_step": that["ns_per_node_step"],
+                     "this_kernel_ns_per_node_step": this["kernel_ns_per_node_step"],
+                     f"{label}_kernel_ns_per_node_step": that["kernel_ns_per_node_step"],
+                     "speedup_kernel": (that["kernel_ns_per_node_step"]
+                                        / this["kernel_ns_per_node_step"]),
                      "speedup": this["realtime_factor"] / that["realtime_factor"],
                      # CPU seconds of the whole simulation.run (model build and file
                      # included): steadier than wall time on a loaded machine
@@ -356,16 +395,18 @@ def side_by_side(rev: str, env: dict, duration: float, repeats: int, as_json: bo
         return
     print(f"machine: {machine()}; this tree against {label}, {duration:g} s simulated, "
           f"best of {repeats}" + (f"; this tree with {' '.join(this_overrides)}"
-                                  if this_overrides else ""))
+                                  if this_overrides else "")
+          + (f"; both with {' '.join(both_overrides)}" if both_overrides else ""))
     print(f"{'case':<34}{'nodes':>6}{'RT x this':>11}{'RT x ' + label:>14}{'ratio':>8}"
           f"{'dt ms this':>12}{'dt ' + label:>12}{'ns/node-step this':>19}{label:>9}"
-          f"{'CPU ratio':>11}")
+          f"{'CPU ratio':>11}{'kernel ns this':>16}{label:>9}{'kernel ratio':>14}")
     for row in rows:
         print(f"{row['case']:<34}{row['nodes']:>6}{row['this_realtime_factor']:>11.0f}"
               f"{row[f'{label}_realtime_factor']:>14.0f}{row['speedup']:>8.2f}"
               f"{1e3 * row['this_dt']:>12.3f}{1e3 * row[f'{label}_dt']:>12.3f}"
               f"{row['this_ns_per_node_step']:>19.1f}{row[f'{label}_ns_per_node_step']:>9.1f}"
-              f"{row['speedup_cpu']:>11.2f}")
+              f"{row['speedup_cpu']:>11.2f}{row['this_kernel_ns_per_node_step']:>16.1f}"
+              f"{row[f'{label}_kernel_ns_per_node_step']:>9.1f}{row['speedup_kernel']:>14.2f}")
 
 
 # (segment length, mode, target real-time factor): about 1000 and 3000 nodes
