@@ -336,6 +336,9 @@ def test_signal_during_the_set_up(tmp_path, monkeypatch, count):
     file. One signal stops at the next set-up step, a second one at once."""
     from drillsim import simulation
 
+    # what the run must restore: Python's default handler, or SIG_IGN where the tests
+    # were started with SIGINT ignored (a background job of a non-interactive shell)
+    before = signal.getsignal(signal.SIGINT)
     real_prepare = simulation.prepare
 
     def prepare_and_get_interrupted(loaded):
@@ -349,7 +352,7 @@ def test_signal_during_the_set_up(tmp_path, monkeypatch, count):
     result = invoke("run", HORIZONTAL, "-o", out, "--duration", "0.5", code=130)
     assert "interrupted (SIGINT) before the simulation started" in result.stderr
     assert not out.exists()
-    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler  # restored
+    assert signal.getsignal(signal.SIGINT) is before  # restored
 
 
 # --------------------------------------------------------------------------- progress bar
