@@ -364,7 +364,11 @@ class RunWriter:
     def _write(self, upto: int, attrs: dict | None = None) -> None:
         """Write the pending samples up to output sample `upto` (a block boundary, or the
         end of the run) and `attrs` now, in this thread; keep the rest in memory."""
-        self._publish(self._take(upto, attrs))
+        try:
+            self._publish(self._take(upto, attrs))
+        except BaseException:
+            self.failed = True  # as for a write in flight (_reap)
+            raise
 
     def _submit(self, upto: int) -> None:
         """Hand the pending samples up to `upto` to the writer thread: the file work
