@@ -226,27 +226,27 @@ def predictor_friction(resultant, law, u_ax, u_tan, m_ax, m_tan, h, N, mu_s, mu_
         # F = mu_k N g
         return 0.0, mu_ax * N * ga, 0.0, mu_tan * N * gt
     # independent: one 1-D element per direction (friction.contact_1d)
-    if fs[i, MODE_AX] == STICK:
-        b_ax = 2.0 * zeta * math.sqrt(k_a * m_ax)
-        g_ax = b_ax + h * k_a
-        f_ax = k_a * fs[i, Q_AX]
-    else:
-        g = fs[i, G_AX]
-        if fs[i, ARMED_AX] != 0.0 and u_ax != 0.0:
-            g = 1.0 if u_ax > 0.0 else -1.0
-        g_ax = 0.0
-        f_ax = mu_ax * N * g
-    if fs[i, MODE_TAN] == STICK:
-        b_tan = 2.0 * zeta * math.sqrt(k_a * m_tan)
-        g_tan = b_tan + h * k_a
-        f_tan = k_a * fs[i, Q_TAN]
-    else:
-        g = fs[i, G_TAN]
-        if fs[i, ARMED_TAN] != 0.0 and u_tan != 0.0:
-            g = 1.0 if u_tan > 0.0 else -1.0
-        g_tan = 0.0
-        f_tan = mu_tan * N * g
+    g_ax, f_ax = predictor_1d(fs[i, MODE_AX], fs[i, Q_AX], fs[i, G_AX], fs[i, ARMED_AX],
+                              u_ax, m_ax, mu_ax, k_a, N, zeta, h)
+    g_tan, f_tan = predictor_1d(fs[i, MODE_TAN], fs[i, Q_TAN], fs[i, G_TAN],
+                                fs[i, ARMED_TAN], u_tan, m_tan, mu_tan, k_a, N, zeta, h)
     return g_ax, f_ax, g_tan, f_tan
+
+
+@kernel(inline=True)
+def predictor_1d(mode, q, g_last, armed, u, m, mu, k_a, N, zeta, h):
+    """One direction of the independent element (friction.contact_1d) in its current
+    mode as an affine function of the new velocity, F = F0 + G u': (G, F0). Numbers in,
+    not the state array (wall_contact's note)."""
+    if mode == STICK:
+        # F = k_a (q + h u') + b_a u',  b_a = 2 zeta sqrt(k_a m)
+        b = 2.0 * zeta * math.sqrt(k_a * m)
+        return b + h * k_a, k_a * q
+    g = g_last
+    if armed != 0.0 and u != 0.0:
+        g = 1.0 if u > 0.0 else -1.0
+    # F = mu_k N g
+    return 0.0, mu * N * g
 
 
 @kernel(inline=True)
