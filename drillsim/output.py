@@ -46,11 +46,11 @@ import json
 import os
 import shutil
 import time as _time
-import zlib
 from dataclasses import dataclass, field
 from datetime import datetime, timezone
 from pathlib import Path
 
+import deflate
 import h5py
 import numpy as np
 
@@ -73,7 +73,9 @@ _DEPTH = L.tables.BIT_DEPTH
 FULL_RATE_GROUPS = ("bit", "surface", "energy")
 # the netCDF-4 marker of a dimension scale that is not a coordinate variable
 NETCDF_DIMENSION_ONLY = "This is a netCDF dimension but not a netCDF variable."
-COMPRESSION = {"compression": "gzip", "compression_opts": 4, "shuffle": True}
+# deflate level 1 as libdeflate writes it: the files are as small as zlib's level 4 left
+# them (within 1 %) and compress about 3x faster (scripts/bench.py, docs/api.md)
+COMPRESSION = {"compression": "gzip", "compression_opts": 1, "shuffle": True}
 BLOCK_SAMPLES = 1024  # output samples per written block (and HDF5 chunk), about
 STRING_CHUNK_BYTES_MAX = 1 << 20  # raw bytes of an along-string chunk at most
 DEFAULT_STRING_INTERVAL = 0.1  # s, simulation.output.string_interval when unset
@@ -121,23 +123,42 @@ def node_dtype(name: str) -> str:
     return "i1" if name in INT8_NODE_CHANNELS else "f4"
 
 
-def write_chunks(ds, first: int, values: np.ndarray) -> None:
+@dataclass(frozen=True)
+class ChunkLayout:
+    """What `write_chunks` needs to know of a dataset (read once: HDF5's property lists
+    cost about 50 us a dataset per look, and a write touches some forty datasets)."""
+
+    rows: int  # rows per chunk (0: not chunked)
+    dtype: np.dtype
+    trailing: tuple  # the shape after the first (time) axis
+    direct: bool  # shuffle + gzip on a float dataset: its chunks are compressed here
+
+
+def chunk_layout(ds) -> ChunkLayout:
+    """The ChunkLayout of an h5py dataset."""
+    rows = ds.chunks[0] if ds.chunks else 0
+    direct = bool(rows) and set(ds._filters) == {"shuffle", "gzip"} and ds.dtype.kind == "f"
+    return ChunkLayout(rows, ds.dtype, tuple(ds.shape[1:]), direct)
+
+
+def write_chunks(ds, first: int, values: np.ndarray, layout: ChunkLayout | None = None) -> None:
     """ds[first:first + len(values)] = values, written as whole compressed chunks.
 
     The chunks are compressed here, as HDF5's filters would (shuffle, then deflate at
-    COMPRESSION's level), and written with H5Dwrite_chunk: zlib releases the GIL while it
-    compresses, HDF5's own filters do not, so a write in the writer thread no longer
-    stalls the run loop. Values are converted to the dataset's type first (float64 ->
-    float32 rounds to nearest, as HDF5's conversion). Falls back to a plain write when
-    `first` is not on a chunk boundary or the dataset is not filtered that way."""
-    chunk = ds.chunks[0] if ds.chunks else 0
-    filters = ds._filters
-    if (not chunk or first % chunk or set(filters) != {"shuffle", "gzip"}
-            or ds.dtype.kind != "f"):
+    COMPRESSION's level, a zlib stream any gzip filter reads), and written with
+    H5Dwrite_chunk: libdeflate compresses about 3x faster than zlib at the same size and
+    releases the GIL while it compresses, HDF5's own filters do not, so a write in the
+    writer thread no longer stalls the run loop. Values are converted to the dataset's
+    type first (float64 -> float32 rounds to nearest, as HDF5's conversion). Falls back
+    to a plain write when `first` is not on a chunk boundary or the dataset is not
+    filtered that way. `layout` is chunk_layout(ds), when the caller has it already."""
+    layout = layout or chunk_layout(ds)
+    chunk = layout.rows
+    if not layout.direct or first % chunk:
         ds[first:first + len(values)] = values
         return
     level = COMPRESSION["compression_opts"]
-    data = np.ascontiguousarray(values, dtype=ds.dtype)
+    data = np.ascontiguousarray(values, dtype=layout.dtype)
     itemsize = data.dtype.itemsize
     trailing = (0,) * (data.ndim - 1)
     for start in range(0, len(data), chunk):
@@ -149,7 +170,8 @@ def write_chunks(ds, first: int, values: np.ndarray) -> None:
         # shuffle: byte k of every element together, then deflate
         shuffled = np.ascontiguousarray(
             piece.reshape(-1).view(np.uint8).reshape(-1, itemsize).T).tobytes()
-        ds.id.write_direct_chunk((first + start,) + trailing, zlib.compress(shuffled, level))
+        ds.id.write_direct_chunk((first + start,) + trailing,
+                                  deflate.zlib_compress(shuffled, level))
 
 
 @dataclass
@@ -190,6 +212,8 @@ class RunWriter:
     failed: bool = False  # a write failed: the file ends at its last good write
     _io: object = None  # the writer thread (concurrent.futures executor), made on demand
     _inflight: object = None  # the write in flight (a Future)
+    # dataset -> ChunkLayout, read at its first write (every copy of the file has them)
+    _layouts: dict = field(default_factory=dict)
 
     @classmethod
     def create(cls, path: Path, md_nodes: np.ndarray, config_yaml: str, resolved: dict,
@@ -440,9 +464,14 @@ class RunWriter:
             for name, values in job["data"].items():
                 first, last = (s_start, s_end) if name.startswith("string/") else (start, upto)
                 if last > first:
-                    ds = f[name]
-                    ds.resize(last, axis=0)
-                    write_chunks(ds, first, values)
+                    # the low-level open and the kept layout: f[name] and the property
+                    # lists cost about a third of a short run's last write
+                    ds = h5py.Dataset(h5py.h5d.open(f.id, name.encode()))
+                    layout = self._layouts.get(name)
+                    if layout is None:
+                        layout = self._layouts[name] = chunk_layout(ds)
+                    ds.id.set_extent((last,) + layout.trailing)
+                    write_chunks(ds, first, values, layout)
             if job["state"] is not None:
                 # the solver state at the file's last sample (drillsim.continuation)
                 from drillsim.continuation import write_state

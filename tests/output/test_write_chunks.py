@@ -1,0 +1,70 @@
+"""The writer's own chunk compression (drillsim.output.write_chunks): chunks compressed by
+libdeflate and written directly must read back bit for bit through HDF5's standard gzip
+filter, in float64 and float32, 1-D and 2-D, with a partial last chunk and when the
+write does not start on a chunk boundary; and the files must be as compact as HDF5's
+own deflate (zlib) makes them at the level their filter metadata names.
+"""
+
+from __future__ import annotations
+
+import h5py
+import numpy as np
+import pytest
+
+from drillsim.output import COMPRESSION, write_chunks
+
+
+def _signal(shape, dtype, seed=0):
+    """A smooth signal with noise: like a run's channels, compressible but not trivially."""
+    rng = np.random.default_rng(seed)
+    t = np.linspace(0.0, 20.0, shape[0])
+    base = np.sin(2 * np.pi * 1.3 * t) * 1e4 + 3e5
+    values = base.reshape((-1,) + (1,) * (len(shape) - 1)) + rng.normal(0, 50, shape)
+    return values.astype(dtype)
+
+
+@pytest.mark.parametrize("shape, chunk, dtype", [
+    ((5000,), (1024,), "f8"),
+    ((700, 97), (102, 97), "f4"),
+    ((1024,), (1024,), "f8"),  # exactly one chunk
+    ((10,), (1024,), "f8"),  # less than one chunk
+])
+def test_direct_chunks_read_back_bit_for_bit(tmp_path, shape, chunk, dtype):
+    values = _signal(shape, "f8")
+    with h5py.File(tmp_path / "c.h5", "w") as f:
+        ds = f.create_dataset("x", shape=shape, dtype=dtype, chunks=chunk,
+                              maxshape=(None,) + shape[1:], **COMPRESSION)
+        write_chunks(ds, 0, values)
+    with h5py.File(tmp_path / "c.h5", "r") as f:
+        got = f["x"][...]
+        assert f["x"].compression == "gzip" and f["x"].shuffle
+    # float64 -> float32 rounds to nearest, as HDF5's own conversion does
+    np.testing.assert_array_equal(got, values.astype(dtype))
+
+
+def test_a_write_off_a_chunk_boundary_falls_back_and_still_reads_back(tmp_path):
+    values = _signal((3000,), "f8", seed=1)
+    with h5py.File(tmp_path / "c.h5", "w") as f:
+        ds = f.create_dataset("x", shape=(3000,), dtype="f8", chunks=(1024,), **COMPRESSION)
+        write_chunks(ds, 0, values[:1024])
+        write_chunks(ds, 1024, values[1024:1500])  # a partial chunk ...
+        write_chunks(ds, 1500, values[1500:])  # ... then a start inside a chunk
+    with h5py.File(tmp_path / "c.h5", "r") as f:
+        np.testing.assert_array_equal(f["x"][...], values)
+
+
+def test_files_are_as_compact_as_hdf5s_own_deflate(tmp_path):
+    """libdeflate at the metadata's level against HDF5's zlib at the same level: within
+    3 % (measured 0.2 % on a 600 s run's channels; libdeflate level 1 searches longer
+    matches than zlib's level 1). An uncompressed write would be about 1.8x larger."""
+    values = _signal((20 * 1024,), "f8", seed=2)
+    with h5py.File(tmp_path / "ours.h5", "w") as f:
+        ds = f.create_dataset("x", shape=values.shape, dtype="f8", chunks=(1024,),
+                              **COMPRESSION)
+        write_chunks(ds, 0, values)
+        ours = ds.id.get_storage_size()
+    with h5py.File(tmp_path / "hdf5.h5", "w") as f:
+        ds = f.create_dataset("x", data=values, chunks=(1024,), **COMPRESSION)
+        theirs = ds.id.get_storage_size()
+    assert ours <= 1.03 * theirs, (ours, theirs)
+    assert ours < 0.9 * values.nbytes, (ours, values.nbytes)
