@@ -137,6 +137,9 @@ def main() -> None:
         "  lumping.md), so a coarse mesh gains more accuracy from finer segments than",
         "  from a finer step.",
         "",
+        "Where the drift comes from, sub-model by sub-model, and how it compares with the",
+        "error of the mesh: [step_drift.md](step_drift.md).",
+        "",
     ]
     for mode, found in rows.items():
         ref = found[0][1]["stats"]
