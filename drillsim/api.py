@@ -86,6 +86,7 @@ def validate(plan: PlanLike, overrides: Sequence[str] | None = None) -> dict:
     point, an unreadable force table) are reported here as at `run`.
     """
     from drillsim.model import build_model
+    from drillsim.program import has_program, highest_agitator_frequency, program_phases
 
     loaded = load(plan, overrides)
     plan = loaded.plan
@@ -94,6 +95,9 @@ def validate(plan: PlanLike, overrides: Sequence[str] | None = None) -> dict:
         model = build_model(plan, trajectory, bundle, base_dir=loaded.base_dir)
     except ConfigError as exc:
         raise loaded.annotate(exc) from None
+    if has_program(plan):  # the step resolves the agitator of the fastest phase, as at run
+        model.program_agitator_frequency = highest_agitator_frequency(
+            plan, bundle, program_phases(plan))
     depth = hole_depth(plan)
     end = trajectory.at(depth)
     try:
@@ -170,7 +174,6 @@ def _step_setter(loaded, bundle, limit) -> dict:
 def _step_of_run(plan, model, limit) -> dict:
     """The step `run` will take and why (stability.step_of_run; implicit_step_of_run for
     method implicit); None for LSODA."""
-    from drillsim import layout as L
     from drillsim.stability import step_of_run
 
     integ = plan.simulation.integrator
@@ -178,29 +181,27 @@ def _step_of_run(plan, model, limit) -> dict:
     if integ.method == "implicit":
         from drillsim.stability import implicit_step_of_run
 
-        agitator_hz = float(model.SP[L.SP_AG_FREQ]) if model.agitator_node >= 0 else 0.0
-        return {**implicit_step_of_run(integ.dt, model, interval, agitator_hz),
+        return {**implicit_step_of_run(integ.dt, model, interval, model.agitator_frequency),
                 "output_interval": interval, "method": "implicit"}
     if integ.method != "fixed":
         return {"run_time_step": None, "steps_per_output_sample": None,
                 "time_step_target": None, "time_step_source": integ.method,
                 "output_interval": interval}
-    agitator_hz = float(model.SP[L.SP_AG_FREQ]) if model.agitator_node >= 0 else 0.0
     return {**step_of_run(integ.dt, limit, interval, force=integ.force,
-                          agitator_frequency=agitator_hz), "output_interval": interval}
+                          agitator_frequency=model.agitator_frequency),
+            "output_interval": interval}
 
 
 def _refuse_absurd_step(loaded: LoadedPlan, model, limit) -> None:
     """ConfigError (as at `run`) when the fixed-step integrator would need a step count
     no run can take (drillsim.stability.step_budget_problem)."""
-    from drillsim import layout as L
     from drillsim.stability import choose_step, step_budget_problem
 
     plan = loaded.plan
     integ = plan.simulation.integrator
     if integ.method != "fixed":
         return
-    agitator_hz = float(model.SP[L.SP_AG_FREQ]) if model.agitator_node >= 0 else 0.0
+    agitator_hz = model.agitator_frequency
     dt, every = choose_step(integ.dt, limit, plan.simulation.output.interval, force=True,
                             agitator_frequency=agitator_hz)
     refused = step_budget_problem(plan, model.bundle, limit, dt, every, agitator_hz)

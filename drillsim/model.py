@@ -77,10 +77,21 @@ class Model:
     # simulation.normal_force_model: "soft_string" (MODEL.md 2.1) or "weight_only"
     # (N = W sin a); not yet read by the kernels (drillsim.parameters.wall_contact)
     normal_force_model: str = "soft_string"
+    # the highest agitator frequency of an operation program's phases (Hz; the flow sets
+    # it), 0 for one mode: the default step resolves the fastest phase's agitator
+    program_agitator_frequency: float = 0.0
 
     @property
     def n(self) -> int:
         return self.bundle.n
+
+    @property
+    def agitator_frequency(self) -> float:
+        """The agitator frequency the default step must resolve (Hz; 0: no agitator):
+        the plan's, or the highest of its program's phases."""
+        if self.agitator_node < 0:
+            return 0.0
+        return max(float(self.SP[L.SP_AG_FREQ]), self.program_agitator_frequency)
 
     def resolved_parameters(self) -> dict:
         """SI parameters actually used, for the HDF5 root attribute."""

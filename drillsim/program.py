@@ -231,11 +231,19 @@ def phase_scalars(plan: WellPlan, bundle, phase: ProgramPhase) -> dict[int, floa
     return values
 
 
+def highest_agitator_frequency(plan: WellPlan, bundle, phases: list[ProgramPhase]) -> float:
+    """The highest agitator frequency of the phases (Hz; the flow sets it, 0 without an
+    agitator): the default step resolves the agitator of the fastest phase."""
+    return max(phase_scalars(plan, bundle, phase)[L.SP_AG_FREQ] for phase in phases)
+
+
 def prepare_program(model, plan: WellPlan, phases: list[ProgramPhase]) -> None:
     """Adjust a model built from the first phase for the phases that follow: a program
     that reaches bottom (and a replay, whose block may take it there) keeps the plan's
     bit-rock model throughout, the rock face at the hole depth below a bit that starts
-    off bottom."""
+    off bottom; the model keeps the highest agitator frequency of the phases, for the
+    default step."""
+    model.program_agitator_frequency = highest_agitator_frequency(plan, model.bundle, phases)
     reaches_bottom = any(p.on_bottom or p.block_velocity is not None for p in phases)
     if not reaches_bottom or phases[0].on_bottom:
         return

@@ -164,7 +164,7 @@ def make_solver(model: Model):
 
         return make_implicit_solver(model, interval), limit
     try:
-        agitator_hz = float(model.SP[L.SP_AG_FREQ]) if model.agitator_node >= 0 else 0.0
+        agitator_hz = model.agitator_frequency
         dt, every = choose_step(integ.dt, limit, interval, force=integ.force,
                                 agitator_frequency=agitator_hz)
     except ValueError as exc:
@@ -265,11 +265,11 @@ def _run(loaded, output: Path, progress, duration, stop: _StopSignals,
     plan = model.plan
     found = run_phases_of(loaded)
     program = found is not None
-    if program and solver.name != "fixed":
+    if program and solver.name == "lsoda":
         raise loaded.annotate(ConfigError([Problem(
             "simulation.integrator.method", "an operation program runs with the fixed-step "
-            f"integrator (method: fixed); {solver.name} cannot take its set-point changes "
-            "yet")]))
+            "or the implicit integrator (method: fixed or implicit); lsoda cannot take its "
+            "set-point changes yet")]))
     if program and saved is not None:
         raise ConfigError([Problem(
             "--initial-state", "an operation program or replay starts at t = 0 from its "

@@ -41,8 +41,7 @@ def make_implicit_solver(model, output_interval: float) -> ImplicitSolver:
     from drillsim.stability import MAX_STEPS_PER_SAMPLE, MIN_TIME_STEP, implicit_step_of_run
 
     integ = model.plan.simulation.integrator
-    agitator_hz = float(model.SP[L.SP_AG_FREQ]) if model.agitator_node >= 0 else 0.0
-    chosen = implicit_step_of_run(integ.dt, model, output_interval, agitator_hz)
+    chosen = implicit_step_of_run(integ.dt, model, output_interval, model.agitator_frequency)
     dt, every = chosen["run_time_step"], chosen["steps_per_output_sample"]
     if dt < MIN_TIME_STEP or every > MAX_STEPS_PER_SAMPLE:
         raise ConfigError([Problem(

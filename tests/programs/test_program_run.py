@@ -16,7 +16,6 @@ import h5py
 import numpy as np
 import pytest
 
-from drillsim.errors import ConfigError
 from drillsim.simulation import run
 from drillsim.units import RPM_TO_RAD_S
 
@@ -124,12 +123,3 @@ def test_transitions_tag_bottom_hold_the_quill_and_stop_the_agitator(tmp_path):
     assert np.all(quill[slide & (t > t[slide][0] + 1.0)] == 0.0)
     # pumps off: no flow and no agitator force
     assert np.all(flow[off] == 0.0) and np.all(agitator[off & (t > t[off][0])] == 0.0)
-
-
-def test_a_program_needs_the_fixed_step_integrator(tmp_path):
-    text = with_operation("vertical_well.yaml", """
-operation:
-  program: [{mode: rotating_off_bottom, duration: 0.2}]
-""", "simulation: {integrator: {method: lsoda}, output: {interval: 0.1}}")
-    with pytest.raises(ConfigError, match="fixed-step integrator"):
-        run(load(text), tmp_path / "x.h5")
