@@ -21,7 +21,9 @@ what must match (nodes and their depths, segment masses, inertias and stiffnesse
 friction law of each contact and the coupling, the mud-motor rotor, on or off bottom,
 the integrator and its step); `check_match` names every difference. The operation's set
 points, the controller and the friction coefficients may change: a new set point acts
-as a step at the restored time.
+as a step at the restored time. An operation program that continues a run starts at the
+restored time, its first phase ramping from the restored quill speed and block velocity
+(drillsim.program.ProgramRunner.continue_from).
 
 Layout (new datasets; none of the time histories changes):
     /state/y (4 n + N_EXTRA), /state/friction (n, N_FRICTION_STATES),

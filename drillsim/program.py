@@ -260,11 +260,14 @@ class ProgramRunner:
     """Phase boundaries in samples and the scalar rewrites at each boundary."""
 
     def __init__(self, model, phases: list[ProgramPhase], interval: float, n_total: int,
-                 recorded: dict | None = None):
+                 recorded: dict | None = None, offset: int = 0):
         self.model = model
         self.recorded = recorded or {}  # /field/<name> -> (time, values) of a replay
         self.phases = phases
         self.interval = interval
+        # samples before the program starts: those of the run it continues
+        # (--initial-state); the phases' times are relative to the program's start
+        self.offset = int(offset)
         ends = [int(round(p.end / interval)) for p in phases]
         ends[-1] = max(ends[-1], n_total)  # the last phase lasts to the end of the run
         self.ends = ends  # sample number at which each phase ends
@@ -276,8 +279,8 @@ class ProgramRunner:
         out = []
         for k, phase in enumerate(self.phases):
             entry = phase.as_dict()
-            entry["start"] = (self.ends[k - 1] if k else 0) * self.interval
-            entry["end"] = self.ends[k] * self.interval
+            entry["start"] = (self.offset + (self.ends[k - 1] if k else 0)) * self.interval
+            entry["end"] = (self.offset + self.ends[k]) * self.interval
             out.append(entry)
         return out
 
@@ -290,7 +293,7 @@ class ProgramRunner:
     def channels(self, sample_numbers: np.ndarray) -> dict:
         """Their values at these samples, all in the current phase."""
         out = set_point_channels(self, sample_numbers)
-        t = sample_numbers * self.interval
+        t = (sample_numbers - self.offset) * self.interval  # a replay's log time
         for name, (times, values) in self.recorded.items():
             out[name] = np.interp(t, times, values, left=np.nan, right=np.nan)
         return out
@@ -303,15 +306,29 @@ class ProgramRunner:
         """Phase (from 1) of each sample number (sample s is at t = s * interval; a
         boundary sample belongs to the phase it ends)."""
         ends = np.asarray(self.ends[:-1])
-        return (np.searchsorted(ends, sample_numbers, side="left") + 1).astype(np.int32)
+        return (np.searchsorted(ends, sample_numbers - self.offset, side="left")
+                + 1).astype(np.int32)
 
     def advance_if_due(self, done: int, solver, surface_torque: float) -> bool:
         """Enter the next phase when `done` samples end the current one."""
         if self.current + 1 >= len(self.phases) or done < self.ends[self.current]:
             return False
         self.current += 1
-        self.enter(self.current, solver, done * self.interval, surface_torque)
+        self.enter(self.current, solver, (self.offset + done) * self.interval, surface_torque)
         return True
+
+    def continue_from(self, solver) -> None:
+        """A program that continues another run (--initial-state): its first phase starts
+        at the restored time and ramps its set points from the restored state, the quill
+        speed and the drawworks' block velocity, over its ramp_time (as a phase that
+        follows another does)."""
+        SP = self.model.SP
+        y = solver.y
+        b = 4 * self.model.n
+        SP[L.SP_PHASE_T0] = self.offset * self.interval
+        SP[L.SP_OMEGA_PREV] = float(y[b + L.W_TD])
+        velocity = SP[L.SP_BLOCK_MODE] == BLOCK_VELOCITY
+        SP[L.SP_BLOCK_SPEED_PREV] = float(solver.aux[L.A_VBLK]) if velocity else 0.0
 
     def enter(self, k: int, solver, t_b: float, surface_torque: float) -> None:
         """Rewrite SP for phase k at time t_b; the state carries over (solver.y, aux)."""

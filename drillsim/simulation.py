@@ -270,18 +270,18 @@ def _run(loaded, output: Path, progress, duration, stop: _StopSignals,
             "simulation.integrator.method", "an operation program runs with the fixed-step "
             "or the implicit integrator (method: fixed or implicit); lsoda cannot take its "
             "set-point changes yet")]))
-    if program and saved is not None:
-        raise ConfigError([Problem(
-            "--initial-state", "an operation program or replay starts at t = 0 from its "
-            "own start-up; continue a run with a one-mode plan, or put the spin-up into "
-            "the program as its first phase")], str(loaded.path))
     if duration is None:
         duration = program_duration(loaded.plan, found[0]) if program else plan.simulation.duration
     duration = float(duration)
     interval = solver.sample_interval
     n_total = int(round(duration / interval))
-    runner = (ProgramRunner(model, found[0], interval, n_total, recorded=found[1])
+    # a continued program starts at the restored time, its first phase ramping from
+    # the restored state (ProgramRunner.continue_from)
+    runner = (ProgramRunner(model, found[0], interval, n_total, recorded=found[1],
+                            offset=solver.samples_done if saved is not None else 0)
               if program else None)
+    if runner is not None and saved is not None:
+        runner.continue_from(solver)
     settings = {
         "method": solver.name,
         "dt": getattr(solver, "dt", None),

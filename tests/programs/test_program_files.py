@@ -1,7 +1,7 @@
 """A program's run file with the compact, block-wise writer (issues 13 and 14 together):
 the phase and set-point series sit in /operation with their own time axis, xarray opens
-the tree, the summary's --phase and --from exclude each other, the plot shades the phases, and a
-program cannot continue another run's state."""
+the tree, the summary's --phase and --from exclude each other, and the plot shades the
+phases (a program continuing another run: tests/continuation/test_continue_programs.py)."""
 
 from __future__ import annotations
 
@@ -72,13 +72,3 @@ def test_the_plot_shades_the_phases(program_run):
     shaded = [p for ax in fig.axes for p in ax.patches]
     assert shaded  # every other phase behind the time panels
     assert "program of 3 phases" in fig._suptitle.get_text()
-
-
-def test_a_program_does_not_continue_another_run(program_run, tmp_path):
-    one_mode = tmp_path / "one.h5"
-    api.run(load(with_operation("horizontal_well.yaml",
-                                "operation: {mode: rotating_off_bottom}", SIM),
-                 overrides=["simulation.duration=0.2"]), one_mode)
-    with pytest.raises(ConfigError, match="--initial-state"):
-        run(load(with_operation("horizontal_well.yaml", PROGRAM, SIM)), tmp_path / "c.h5",
-            initial_state=one_mode)
