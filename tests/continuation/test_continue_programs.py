@@ -9,7 +9,9 @@ that follows another does.
 - a two-phase program after a spin-up: time goes on from the spin-up, phase 1 holds the
   restored speed, phase 2 ramps to its own; the phases' times in the file are absolute;
 - a program whose first phase cannot take the saved state (on bottom after an off-bottom
-  spin-up) is refused with exit 2 naming what differs.
+  spin-up) is refused with exit 2 naming what differs;
+- a study whose base is a program shares one spin-up (`base_spin_up:`): every case runs
+  its whole program from the spin-up's last sample.
 """
 
 from __future__ import annotations
@@ -108,3 +110,37 @@ operation:
     with pytest.raises(InitialStateError, match="on bottom") as raised:
         _run(drilling, spin_up["folder"] / "drill.h5", initial_state=spin_up["half"])
     assert raised.value.exit_code == EXIT_INVALID_INPUT
+
+
+def test_a_study_of_programs_shares_its_spin_up(tmp_path):
+    """base_spin_up with a program as the base: the base (with the overrides every case
+    shares) runs once for the spin-up; every case runs its whole program from there."""
+    from drillsim.sweep import STATUS_OK, load_study
+    from drillsim.sweep.runner import SPIN_UP_FILE, execute_study
+
+    base = tmp_path / "program.yaml"
+    base.write_text(with_operation("horizontal_well.yaml", """
+operation:
+  surface_rpm: 60
+  flow_rate: "400 gpm"
+  ramp_time: 0.5
+  program:
+    - {name: hold, mode: rotating_off_bottom, duration: 0.5}
+    - {name: step, duration: 0.5, ramp_time: 0.2}
+""", SIM, extra=PRESCRIBED))
+    study = tmp_path / "study.yaml"
+    study.write_text(f"base: {base}\noutput: out\nbase_spin_up: 1 s\ngrid:\n"
+                     "  operation.program.1.surface_rpm: [90, 120]\n")
+    report = execute_study(load_study(study), workers=1)
+    assert [r.status for r in report.rows] == [STATUS_OK, STATUS_OK]
+    with h5py.File(tmp_path / "out" / SPIN_UP_FILE) as f:
+        assert f["time"][-1] == pytest.approx(1.0)
+    for row in report.rows:
+        rpm = row.case.overrides["operation.program.1.surface_rpm"]
+        with h5py.File(row.path) as f:
+            t = f["time"][:]
+            phase = f["operation/phase"][:]
+            quill = f["surface/top_drive_angular_velocity"][:]
+        assert t[0] == pytest.approx(1.0) and t[-1] == pytest.approx(2.0)
+        assert list(np.unique(phase)) == [1, 2]
+        assert quill[-1] == pytest.approx(rpm * RPM_TO_RAD_S, rel=1e-12)
