@@ -1,9 +1,7 @@
 """Operation programs with the implicit integrator (`simulation.integrator.method:
-implicit`, issue 16's fine meshes), and the default step of a program.
+implicit`, issue 16's fine meshes), and the default step of a program. (The ramp and
+identity checks of tests/programs/test_program_run.py run with both integrators.)
 
-- the identities of the fixed step's program tests hold for the implicit one: two
-  identical phases give the one-mode run to the bit, the prescribed quill follows the
-  ramp between phases to rounding;
 - the shipped connection program (connection, pumps on, rotate, drill) with the implicit
   integrator agrees with the fixed step phase by phase: the two schemes discretise time
   differently (trapezoidal chains at 1.9 ms against symplectic Euler at 0.8 ms), so
@@ -20,70 +18,22 @@ from __future__ import annotations
 import json
 
 import h5py
-import numpy as np
 import pytest
 
 from drillsim import api
+from drillsim.config.loader import load_plan
 from drillsim.errors import ConfigError
 from drillsim.simulation import run
 from drillsim.stability import STEPS_PER_AGITATOR_PERIOD
 from drillsim.summary import summarize
-from drillsim.units import RPM_TO_RAD_S
 
-from .plans import CONFIGS, datasets, load, with_operation
-
-IMPLICIT = "simulation: {integrator: {method: implicit}, output: {interval: 0.05}}"
-
-
-def _smooth(s):
-    s = np.clip(s, 0.0, 1.0)
-    return s * s * (3.0 - 2.0 * s)
-
-
-def test_the_quill_follows_the_ramp_between_phases_with_the_implicit_step(tmp_path):
-    text = with_operation("vertical_well.yaml", """
-operation:
-  bit_depth: 1499
-  program:
-    - {name: a, mode: rotating_off_bottom, duration: 2, surface_rpm: 60, ramp_time: 0.5}
-    - {name: b, duration: 3, surface_rpm: 90, ramp_time: 1.5}
-""", IMPLICIT, extra="top_drive: {model: prescribed}\n")
-    out = tmp_path / "ramp.h5"
-    run(load(text), out)
-    with h5py.File(out) as f:
-        t = f["time"][:]
-        w = f["surface/top_drive_angular_velocity"][:]
-        assert json.loads(f.attrs["integrator"])["method"] == "implicit"
-    w1, w2 = 60.0 * RPM_TO_RAD_S, 90.0 * RPM_TO_RAD_S
-    expected = np.where(t <= 2.0 + 1e-9, w1 * _smooth(t / 0.5),
-                        w1 + (w2 - w1) * _smooth((t - 2.0) / 1.5))
-    assert np.allclose(w, expected, rtol=1e-12, atol=1e-12)
-
-
-def test_identical_phases_equal_one_mode_to_the_bit_with_the_implicit_step(tmp_path):
-    plain = with_operation("vertical_well.yaml", """
-operation: {mode: rotating_off_bottom, surface_rpm: 70, bit_depth: 1499, ramp_time: 0.5}
-""", "simulation: {duration: 3, integrator: {method: implicit}, output: {interval: 0.05}}")
-    prog = with_operation("vertical_well.yaml", """
-operation:
-  surface_rpm: 70
-  bit_depth: 1499
-  ramp_time: 0.5
-  program: [{mode: rotating_off_bottom, duration: 1.5}, {duration: 1.5}]
-""", IMPLICIT)
-    run(load(plain), tmp_path / "plain.h5")
-    run(load(prog), tmp_path / "prog.h5")
-    a, b = datasets(tmp_path / "plain.h5"), datasets(tmp_path / "prog.h5")
-    for name, values in a.items():
-        assert np.array_equal(values, b[name]), name
+from .plans import CONFIGS, load, with_operation
 
 
 @pytest.fixture(scope="module")
 def connection_runs(tmp_path_factory):
     folder = tmp_path_factory.mktemp("connection")
     plan = CONFIGS / "programs" / "connection_to_drilling.yaml"
-    from drillsim.config.loader import load_plan
-
     runs = {}
     for method in ("fixed", "implicit"):
         out = folder / f"{method}.h5"

@@ -2,10 +2,10 @@
 and horizontal wells; a few seconds each).
 
 - the prescribed quill follows the smooth ramp between phases exactly (to rounding:
-  1e-12 relative);
+  1e-12 relative), with the fixed and the implicit integrator;
 - a program of two identical phases, and a program of one phase, give every dataset of
   the one-mode run of the same duration to the bit (a boundary where nothing changes
-  rewrites nothing);
+  rewrites nothing), with either integrator;
 - sliding holds the quill; pumps off stop the agitator; rotating off bottom to drilling
   lowers the block at the autodriller's feed limit until the bit tags bottom.
 """
@@ -29,7 +29,9 @@ def _smooth(s):
     return s * s * (3.0 - 2.0 * s)
 
 
-def test_the_quill_speed_follows_the_ramp_between_phases(tmp_path):
+@pytest.mark.parametrize("method", ["fixed", "implicit"])
+def test_the_quill_speed_follows_the_ramp_between_phases(tmp_path, method):
+    sim = "simulation: {integrator: {method: %s}, output: {interval: 0.05}}" % method
     text = with_operation("vertical_well.yaml", """
 operation:
   bit_depth: 1499
@@ -37,7 +39,7 @@ operation:
     - {name: a, mode: rotating_off_bottom, duration: 2, surface_rpm: 60, ramp_time: 0.5}
     - {name: b, duration: 3, surface_rpm: 90, ramp_time: 1.5}
     - {name: c, duration: 2, surface_rpm: 30, ramp_time: 0}
-""", SIM, extra="top_drive: {model: prescribed}\n")
+""", sim, extra="top_drive: {model: prescribed}\n")
     out = tmp_path / "ramp.h5"
     run(load(text), out)
     with h5py.File(out) as f:
@@ -66,20 +68,22 @@ operation:
 """
 
 
+@pytest.mark.parametrize("method", ["fixed", "implicit"])
 @pytest.mark.parametrize("program", [
     "[{mode: rotating_off_bottom, duration: 1.5}, {duration: 1.5}]",
     "[{mode: rotating_off_bottom, duration: 3}]",
 ])
-def test_identical_phases_equal_one_mode_to_the_bit(tmp_path, program):
+def test_identical_phases_equal_one_mode_to_the_bit(tmp_path, program, method):
+    integrator = "integrator: {method: %s}, " % method
     plain = with_operation("vertical_well.yaml", ONE_MODE,
-                           "simulation: {duration: 3, output: {interval: 0.05}}")
+                           "simulation: {duration: 3, %soutput: {interval: 0.05}}" % integrator)
     prog = with_operation("vertical_well.yaml", f"""
 operation:
   surface_rpm: 70
   bit_depth: 1499
   ramp_time: 0.5
   program: {program}
-""", SIM)
+""", "simulation: {%soutput: {interval: 0.05}}" % integrator)
     run(load(plain), tmp_path / "plain.h5")
     run(load(prog), tmp_path / "prog.h5")
     a, b = datasets(tmp_path / "plain.h5"), datasets(tmp_path / "prog.h5")
