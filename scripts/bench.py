@@ -6,7 +6,8 @@ For the shipped horizontal example at 30 m and 10 m segments (and drilling with
 seconds per wall second of the run loop, its writing included) and the same per CPU
 second (the writer thread's time included), fixed steps per second and node updates per
 second, peak memory of the run; compile time cold (empty numba cache) and cached;
-wall time of whole CLI commands from a fresh process (validate, torque-drag, a 1 s run);
+wall time of whole CLI commands from a fresh process (validate, torque-drag, a 1 s run;
+the median of five, with the package's bytecode compiled as a first import writes it);
 torque-drag on 10,000 segments.
 
 Responsiveness (the wall-time limits the tests no longer assert, issue 19): rerun of a
@@ -50,6 +51,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 PLAN = ROOT / "configs" / "horizontal_well.yaml"
+CLI_REPEATS = 5  # runs of each whole CLI command (their median is quoted)
 
 RUN_ONE = r"""
 import json, resource, sys, time
@@ -275,10 +277,18 @@ def main() -> None:
                                   LUMPED, env=env))
             results[f"seg{seg}_drilling_lumped"] = r
         exe = str(Path(sys.executable).parent / "drillsim")
-        results["cli_validate_s"] = timed([exe, "validate", str(PLAN)], env)
-        results["cli_torque_drag_s"] = timed([exe, "torque-drag", str(PLAN)], env)
-        results["cli_run_1s_s"] = timed([exe, "run", str(PLAN), "-o", out, "--overwrite",
-                                         "--duration", "1", "--quiet"], env)
+        # the package's bytecode, as a user's Python writes it at the first import (an
+        # environment with PYTHONDONTWRITEBYTECODE, such as CI here, would otherwise
+        # compile drillsim's own modules at every start, 0.1-0.15 s of it)
+        subprocess.run([sys.executable, "-m", "compileall", "-q", str(ROOT / "drillsim")],
+                       check=False, capture_output=True)
+        for key, cmd in (("cli_validate_s", [exe, "validate", str(PLAN)]),
+                         ("cli_torque_drag_s", [exe, "torque-drag", str(PLAN)]),
+                         ("cli_run_1s_s", [exe, "run", str(PLAN), "-o", out, "--overwrite",
+                                           "--duration", "1", "--quiet"])):
+            walls = sorted(timed(cmd, env) for _ in range(CLI_REPEATS))
+            results[key] = walls[len(walls) // 2]  # the median
+            results[key.replace("_s", "_range_s")] = [walls[0], walls[-1]]
         results["torque_drag_10k_segments_s"] = float(run_py(TD_10K, env=env))
     if args.json:
         print(json.dumps(results, indent=2))
@@ -297,9 +307,12 @@ def main() -> None:
                   f"{r['steps_per_s']:>9.0f}"
                   f"{r['ns_per_node_step']:>13.1f}{r['peak_memory_mb']:>7.0f}"
                   f"{r['energy_relative_residual']:>9.1e}")
-    print(f"CLI from a fresh process: validate {results['cli_validate_s']:.2f} s, "
-          f"torque-drag {results['cli_torque_drag_s']:.2f} s, run of 1 s "
-          f"{results['cli_run_1s_s']:.2f} s")
+    spans = {key: "{:.2f}-{:.2f}".format(*results[key.replace("_s", "_range_s")])
+             for key in ("cli_validate_s", "cli_torque_drag_s", "cli_run_1s_s")}
+    print(f"CLI from a fresh process, median of {CLI_REPEATS} (range): validate "
+          f"{results['cli_validate_s']:.2f} s ({spans['cli_validate_s']}), torque-drag "
+          f"{results['cli_torque_drag_s']:.2f} s ({spans['cli_torque_drag_s']}), run of 1 s "
+          f"{results['cli_run_1s_s']:.2f} s ({spans['cli_run_1s_s']})")
     print(f"torque-drag on 10,000 segments: {results['torque_drag_10k_segments_s'] * 1e3:.1f} ms")
     if "responsiveness" in results:
         _print_responsiveness(results, False, header=False)
