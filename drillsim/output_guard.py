@@ -175,6 +175,11 @@ def _own_or_raise(path: Path, identity: tuple[int, int] | None, found) -> None:
 
 
 def _deleted(path: Path) -> FileNotFoundError:
+    """The file is gone: with its folder (removed or renamed), or alone."""
+    folder = path.parent if str(path.parent) else Path(".")
+    if not folder.is_dir():
+        return FileNotFoundError(errno.ENOENT, "the output folder no longer exists",
+                                 str(folder))
     return FileNotFoundError(errno.ENOENT, "the output file was deleted during the run",
                              str(path))
 
