@@ -33,7 +33,7 @@ class StepLimit:
 
 
 def step_limit(bundle, hook_mass: float, drill_line_stiffness: float,
-               material_damping_ratio: float) -> StepLimit:
+               material_damping_ratio: float, damping_scale: float = 1.0) -> StepLimit:
     mass = np.concatenate([[hook_mass], bundle.mass])
     k = np.concatenate([[drill_line_stiffness], bundle.k_axial])
     # masses and stiffnesses far apart (each valid alone) overflow k/m or stall LAPACK
@@ -58,6 +58,10 @@ def step_limit(bundle, hook_mass: float, drill_line_stiffness: float,
             f"torsional {w_t:.6g} rad/s); check the string's masses and stiffnesses")
     # a spring damper c = 2 zeta sqrt(k m) damps the highest chain mode with at most 2 zeta
     zeta = min(2.0 * material_damping_ratio, 1.0)
+    if damping_scale != 1.0:
+        # dampers scaled by L_ref / L (simulation.material_damping_length): the largest
+        # scale, unclipped (above 1 the limit keeps falling, as 1 / (2 zeta))
+        zeta = 2.0 * material_damping_ratio * max(damping_scale, 1.0)
     factor = math.sqrt(1.0 + zeta * zeta) - zeta
     limit = 2.0 / max(w_ax, w_t) * factor
     return StepLimit(limit, w_ax, w_t, SAFETY * limit)
@@ -66,7 +70,16 @@ def step_limit(bundle, hook_mass: float, drill_line_stiffness: float,
 def model_step_limit(model) -> StepLimit:
     plan = model.plan
     return step_limit(model.bundle, plan.rig.hook_mass, plan.rig.drill_line_stiffness,
-                      plan.simulation.material_damping_ratio)
+                      plan.simulation.material_damping_ratio,
+                      largest_damping_scale(plan.simulation, model.bundle))
+
+
+def largest_damping_scale(sim, bundle) -> float:
+    """The largest L_ref / L of the segments (1 with simulation.material_damping_length
+    unset): the step limit takes the most damped spring."""
+    from drillsim.parameters.string_chain import damping_scale
+
+    return float(np.max(damping_scale(sim, bundle)))
 
 
 STEPS_PER_AGITATOR_PERIOD = 40  # accuracy: the default dt resolves the agitator sine

@@ -55,6 +55,7 @@ VARIANTS = [
     ("rotating_off_bottom", "agitator only (no wall friction, no motor)",
      NO_FRICTION + NO_MOTOR),
 ]
+L_REF = 30.0  # m: simulation.material_damping_length of the mesh-consistent rows
 WAVE_STEPS = (0.25e-3, 1.0e-3, 1.6666666666666667e-3, 2.5e-3, 5.0e-3)
 WAVE_CHANNELS = {"hookload": "surface/hookload", "bit speed": "bit/angular_velocity",
                  "surface torque": "surface/torque"}
@@ -111,8 +112,8 @@ def slow_mode(out: Path) -> str:
             "rad/s.")
 
 
-def wave_table(out: Path) -> list[str]:
-    base = ["operation.mode=rotating_off_bottom"] + NO_FRICTION + NO_MOTOR
+def wave_table(out: Path, extra: tuple = ()) -> list[str]:
+    base = ["operation.mode=rotating_off_bottom"] + NO_FRICTION + NO_MOTOR + list(extra)
     ref, ref_dt = statistics(out, base + ["simulation.segment_length=3"], WAVE_CHANNELS,
                              30.0, 20.0)
     rows = ["| mesh | dt (ms) | " + " | ".join(f"{n} std" for n in WAVE_CHANNELS) + " |",
@@ -162,9 +163,18 @@ FINDINGS = """\
   grows with L, and the lowest modes get a damping ratio of about zeta pi L / (2 L_string)
   (5e-4 at 30 m for zeta = 0.03), not the 2-5 % on the lowest modes MODEL.md intends.
   A 30 m mesh damps the travelling wave ten times more than a 3 m mesh. No time step
-  brings a 30 m mesh within the issue's 1 % of a fine mesh; a damping defined per unit
-  length (or as modal damping) would, and would change every result: left for its own
-  issue.
+  brings a 30 m mesh within the issue's 1 % of a fine mesh.
+- **With the damping made mesh-consistent** (`simulation.material_damping_length`,
+  opt-in: each damper scaled by L_ref / L) the two meshes carry the same viscosity and
+  the 30 m mesh's hookload fluctuation comes within about 20 % of the 3 m mesh's at the
+  default 1.67 ms (from -87 %), closer still at a longer step (time and space dispersion
+  cancelling): what is left is the 30 m mesh's resolution of a 400 m wave (13 segments
+  per wavelength). The lowest modes' damping ratio is about 5e-4 either way (the
+  string's first axial mode, tests/verification/test_material_damping.py), not the
+  2-5 % MODEL.md 3.2 has in mind: a damping calibrated on field data would set both.
+  The default stays MODEL.md's per-spring damper (every result unchanged); making the
+  mesh-consistent damping the default, and calibrating it, is a change of every result
+  left for its own issue.
 - **For the step cap** (`stability.STEPS_PER_AGITATOR_PERIOD = 40`) this means the cap
   holds the same-mesh drift to about 5 %; it does not buy accuracy against the fine
   mesh. It stays, so that results do not depend on a choice made for speed, until the
@@ -182,6 +192,7 @@ def main() -> None:
         drift = drift_table(out)
         slow = slow_mode(out)
         wave = wave_table(out)
+        consistent = wave_table(out, (f"simulation.material_damping_length={L_REF}",))
     machine = f"{platform.machine()}, Python {platform.python_version()}"
     text = "\n".join([
         "# Where the fixed step's drift with dt comes from",
@@ -206,6 +217,12 @@ def main() -> None:
         "deviation from the 3 m mesh.",
         "",
         *wave,
+        "",
+        f"The same with `simulation.material_damping_length: {L_REF:g} m` on both meshes "
+        "(each damper scaled by L_ref / L, so both carry the damping of 30 m segments; "
+        "tests/verification/test_material_damping.py):",
+        "",
+        *consistent,
         "",
     ])
     args.out.write_text(text)

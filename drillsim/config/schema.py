@@ -478,6 +478,12 @@ class Simulation(Strict):
     asperity_deflection: PositiveLength = 5.0e-4
     asperity_damping_ratio: Annotated[float, Field(ge=0)] = 1.0
     material_damping_ratio: Annotated[float, Field(ge=0, le=1)] = 0.03
+    material_damping_length: PositiveLength | None = Field(
+        None, description="the segment length at which material_damping_ratio holds: "
+        "each spring's damper is 2 zeta sqrt(k m) x (this length / its segment's length), "
+        "a damping that does not change with the mesh (its viscosity c L / A is that of "
+        "a segment of this length); unset: 2 zeta sqrt(k m) on every spring (MODEL.md "
+        "3.2), whose viscosity grows with the segment length")
     axial_damping_per_length: _q("damping_axial_per_length", Field(ge=0)) = 2.0
     torsional_damping_per_length: _q("damping_torsional_per_length", Field(ge=0)) = 0.05
     internal_mud_inertia: bool = True

@@ -27,6 +27,12 @@ def node_parameters(plan: WellPlan, bundle: SegmentBundle) -> np.ndarray:
     # c_m = 2 zeta sqrt(k m) on each spring (MODEL.md 3.2)
     NP[L.NP_CA] = 2.0 * zeta_m * np.sqrt(bundle.k_axial * bundle.mass)
     NP[L.NP_CT] = 2.0 * zeta_m * np.sqrt(bundle.k_torsion * bundle.inertia)
+    if sim.material_damping_length is not None:
+        # c_m = 2 zeta sqrt(k m) L_ref / L: the viscosity c_m L / A of a segment of L_ref
+        # on every segment, so the damping does not change with the mesh
+        scale = damping_scale(sim, bundle)
+        NP[L.NP_CA] *= scale
+        NP[L.NP_CT] *= scale
     NP[L.NP_W] = bundle.weight_buoyed
     NP[L.NP_COS] = np.cos(bundle.inc_mean)
     NP[L.NP_SIN] = np.sin(bundle.inc_mean)
@@ -36,6 +42,13 @@ def node_parameters(plan: WellPlan, bundle: SegmentBundle) -> np.ndarray:
     NP[L.NP_CH] = sim.axial_damping_per_length * bundle.length
     NP[L.NP_CV] = sim.torsional_damping_per_length * bundle.length
     return NP
+
+
+def damping_scale(sim, bundle: SegmentBundle) -> np.ndarray:
+    """L_ref / L of every segment (simulation.material_damping_length); ones when unset."""
+    if sim.material_damping_length is None:
+        return np.ones(bundle.n)
+    return sim.material_damping_length / bundle.length
 
 
 def chain_scalars(bundle: SegmentBundle, SP: np.ndarray) -> None:
