@@ -172,6 +172,10 @@ FINDINGS = """\
   per wavelength). The lowest modes' damping ratio is about 5e-4 either way (the
   string's first axial mode, tests/verification/test_material_damping.py), not the
   2-5 % MODEL.md 3.2 has in mind: a damping calibrated on field data would set both.
+  In the full drilling case (last table) the 10 m lumped mesh then comes within
+  1.2-2.7 % of the 3 m mesh in every standard deviation (-10 to -21 % with the per-spring
+  damper, the surface torque's -0.4 % aside) and the 30 m lumped mesh within 12-17 % (-31 to -64 %); the means are within
+  0.4 % (ROP; 1.2 % at 30 m) either way.
   The default stays MODEL.md's per-spring damper (every result unchanged); making the
   mesh-consistent damping the default, and calibrating it, is a change of every result
   left for its own issue.
@@ -180,6 +184,45 @@ FINDINGS = """\
   mesh. It stays, so that results do not depend on a choice made for speed, until the
   damping is mesh-consistent.
 """
+
+
+MESH_CHANNELS = {
+    "WOB": "bit/weight_on_bit",
+    "bit speed": "bit/angular_velocity",
+    "hookload": "surface/hookload",
+    "surface torque": "surface/torque",
+    "ROP": "bit/rate_of_penetration",
+}
+
+
+def mesh_table(out: Path) -> list[str]:
+    """Drilling (the shipped plan, full physics) at the default step: the lumped 30 m and
+    10 m meshes against a 3 m mesh, with the per-spring damper and with the damping of
+    30 m segments on every mesh; mean and std deviations in % of the 3 m mesh."""
+    head = "| damping | mesh | " + " | ".join(f"{n} mean | std" for n in MESH_CHANNELS) + " |"
+    rows = [head, "|---|---|" + "---|---|" * len(MESH_CHANNELS)]
+    for label, extra in (("per spring (MODEL.md 3.2)", []),
+                         (f"material_damping_length {L_REF:g} m",
+                          [f"simulation.material_damping_length={L_REF}"])):
+        def stats(overrides):
+            result = simulation.run(load_plan(HORIZONTAL, ["operation.mode=drilling"]
+                                              + overrides + extra), out, overwrite=True,
+                                    duration=DURATION)
+            with h5py.File(out, "r") as f:
+                keep = f["time"][()] > DURATION - WINDOW
+                return {n: (float(np.mean(f[c][()][keep])), float(np.std(f[c][()][keep])))
+                        for n, c in MESH_CHANNELS.items()}, result.dt
+        ref, ref_dt = stats(["simulation.segment_length=3"])
+        rows.append(f"| {label} | 3 m ({ref_dt * 1e3:.3g} ms) | " + " | ".join(
+            f"{m:.4g} | {sd:.4g}" for m, sd in ref.values()) + " |")
+        for seg in (30, 10):
+            got, dt = stats([f"simulation.segment_length={seg}",
+                             "simulation.lump_short_components=true"])
+            rows.append(f"| {label} | {seg} m lumped ({dt * 1e3:.3g} ms) | " + " | ".join(
+                f"{100 * (got[n][0] / ref[n][0] - 1):+.2f} % | "
+                f"{100 * (got[n][1] / ref[n][1] - 1):+.1f} %" for n in MESH_CHANNELS) + " |")
+            print(rows[-1], flush=True)
+    return rows
 
 
 def main() -> None:
@@ -193,6 +236,7 @@ def main() -> None:
         slow = slow_mode(out)
         wave = wave_table(out)
         consistent = wave_table(out, (f"simulation.material_damping_length={L_REF}",))
+        meshes = mesh_table(out)
     machine = f"{platform.machine()}, Python {platform.python_version()}"
     text = "\n".join([
         "# Where the fixed step's drift with dt comes from",
@@ -223,6 +267,14 @@ def main() -> None:
         "tests/verification/test_material_damping.py):",
         "",
         *consistent,
+        "",
+        "## Drilling: coarse meshes against a 3 m mesh",
+        "",
+        "The shipped plan drilling (motor, agitator, wall friction, autodriller) at the "
+        f"default step, {DURATION:g} s, statistics over the last {WINDOW:g} s; the 3 m row "
+        "gives the reference values (N, rad/s, N, N m, m/s), the others their deviation.",
+        "",
+        *meshes,
         "",
     ])
     args.out.write_text(text)
