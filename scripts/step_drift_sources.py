@@ -10,10 +10,12 @@ a given dt, against 0.25 ms on the same mesh) with the wall friction, the agitat
 the mud motor switched off one by one, drilling and rotating off bottom. Then it puts
 the drift beside the error of the mesh itself: the agitator's wave alone (off bottom,
 no wall friction, no motor) on the lumped 30 m mesh at dt from 0.25 to 5 ms against a
-3 m mesh at its default step.
+3 m mesh at its default step, and the same with the damping made mesh-consistent
+(`simulation.material_damping_length`); last, the full drilling case on the lumped 30 m
+and 10 m meshes against a 3 m mesh, with either damping.
 
 Usage:  python scripts/step_drift_sources.py [--out docs/verification/step_drift.md]
-(about 3 minutes on one core)
+(about 5 minutes on one core)
 """
 
 from __future__ import annotations
