@@ -171,9 +171,10 @@ FINDINGS = """\
   the 30 m mesh's hookload fluctuation comes within about 20 % of the 3 m mesh's at the
   default 1.67 ms (from -87 %), closer still at a longer step (time and space dispersion
   cancelling): what is left is the 30 m mesh's resolution of a 400 m wave (13 segments
-  per wavelength). The lowest modes' damping ratio is about 5e-4 either way (the
-  string's first axial mode, tests/verification/test_material_damping.py), not the
-  2-5 % MODEL.md 3.2 has in mind: a damping calibrated on field data would set both.
+  per wavelength). The lowest modes' damping ratio is then about 5e-4 on any mesh (the
+  string's first axial mode, tests/verification/test_material_damping.py; the
+  per-spring damper gives that on the 30 m mesh only), not the 2-5 % MODEL.md 3.2 has
+  in mind: a calibration on field data would set zeta and L_ref.
   In the full drilling case (last table) the 10 m lumped mesh then comes within
   1.2-2.7 % of the 3 m mesh in every standard deviation (-10 to -21 % with the per-spring
   damper, the surface torque's -0.4 % aside) and the 30 m lumped mesh within 12-17 % (-31 to -64 %); the means are within
