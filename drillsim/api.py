@@ -32,7 +32,7 @@ from drillsim.errors import ConfigError, DrillsimError, FieldDataError, OutputEr
 from drillsim.model import resolved_variants
 from drillsim.modes import axial_frequencies, torsional_frequencies
 from drillsim.params import build_bundle, hole_depth, normal_force_bundle
-from drillsim.stability import largest_damping_scale, step_limit
+from drillsim.stability import step_limit
 from drillsim.torque_drag import buckling_for_operation, buckling_json, lockup_wob
 from drillsim.torque_drag import torque_drag as soft_string_torque_drag
 from drillsim.trajectory import trajectory_from_config
@@ -103,7 +103,7 @@ def validate(plan: PlanLike, overrides: Sequence[str] | None = None) -> dict:
     try:
         limit = step_limit(bundle, plan.rig.hook_mass, plan.rig.drill_line_stiffness,
                            plan.simulation.material_damping_ratio,
-                           largest_damping_scale(plan.simulation, bundle))
+                           plan.simulation.material_damping_length)
         axial = axial_frequencies(bundle, 5).tolist()
         torsional = torsional_frequencies(bundle, 5).tolist()
     except ValueError as exc:  # a string whose modes cannot be computed (as at `run`)
@@ -165,7 +165,7 @@ def _step_setter(loaded, bundle, limit) -> dict:
                                     + ["simulation.lump_short_components=true"]))
             lumped = step_limit(other, plan.rig.hook_mass, plan.rig.drill_line_stiffness,
                                 sim.material_damping_ratio,
-                                largest_damping_scale(sim, other)).stable_time_step
+                                sim.material_damping_length).stable_time_step
         except (ConfigError, ValueError, AttributeError, TypeError):
             lumped = None  # the hint is optional: a plan that cannot be lumped gets none
         if lumped is not None and lumped <= limit.stable_time_step * 1.01:

@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from drillsim.modes import highest_angular_frequency
+from drillsim.parameters.string_chain import damping_scale
 
 SAFETY = 0.5  # default dt as a fraction of the stability limit
 
@@ -33,7 +34,8 @@ class StepLimit:
 
 
 def step_limit(bundle, hook_mass: float, drill_line_stiffness: float,
-               material_damping_ratio: float, damping_scale: float = 1.0) -> StepLimit:
+               material_damping_ratio: float,
+               material_damping_length: float | None = None) -> StepLimit:
     mass = np.concatenate([[hook_mass], bundle.mass])
     k = np.concatenate([[drill_line_stiffness], bundle.k_axial])
     # masses and stiffnesses far apart (each valid alone) overflow k/m or stall LAPACK
@@ -58,10 +60,12 @@ def step_limit(bundle, hook_mass: float, drill_line_stiffness: float,
             f"torsional {w_t:.6g} rad/s); check the string's masses and stiffnesses")
     # a spring damper c = 2 zeta sqrt(k m) damps the highest chain mode with at most 2 zeta
     zeta = min(2.0 * material_damping_ratio, 1.0)
-    if damping_scale != 1.0:
+    # the most damped spring (simulation.material_damping_length; 1 when unset)
+    scale = float(np.max(damping_scale(material_damping_length, bundle)))
+    if scale != 1.0:
         # dampers scaled by L_ref / L (simulation.material_damping_length): the largest
         # scale, unclipped (above 1 the limit keeps falling, as 1 / (2 zeta))
-        zeta = 2.0 * material_damping_ratio * max(damping_scale, 1.0)
+        zeta = 2.0 * material_damping_ratio * max(scale, 1.0)
     factor = math.sqrt(1.0 + zeta * zeta) - zeta
     limit = 2.0 / max(w_ax, w_t) * factor
     return StepLimit(limit, w_ax, w_t, SAFETY * limit)
@@ -71,15 +75,7 @@ def model_step_limit(model) -> StepLimit:
     plan = model.plan
     return step_limit(model.bundle, plan.rig.hook_mass, plan.rig.drill_line_stiffness,
                       plan.simulation.material_damping_ratio,
-                      largest_damping_scale(plan.simulation, model.bundle))
-
-
-def largest_damping_scale(sim, bundle) -> float:
-    """The largest L_ref / L of the segments (1 with simulation.material_damping_length
-    unset): the step limit takes the most damped spring."""
-    from drillsim.parameters.string_chain import damping_scale
-
-    return float(np.max(damping_scale(sim, bundle)))
+                      plan.simulation.material_damping_length)
 
 
 STEPS_PER_AGITATOR_PERIOD = 40  # accuracy: the default dt resolves the agitator sine

@@ -28,13 +28,10 @@ from pathlib import Path
 import h5py
 import numpy as np
 
+from agitator_step_accuracy import DURATION, HORIZONTAL, ROOT, WINDOW  # the same runs
 from drillsim import simulation
 from drillsim.config.loader import load_plan
 
-ROOT = Path(__file__).resolve().parents[1]
-HORIZONTAL = ROOT / "configs" / "horizontal_well.yaml"
-DURATION = 40.0  # s simulated
-WINDOW = 20.0  # s at the end the statistics are taken over
 REFERENCE_DT = 0.25e-3
 STEPS = (1.0e-3, 1.6666666666666667e-3, 2.5e-3)
 CHANNELS = {

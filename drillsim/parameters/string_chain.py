@@ -30,7 +30,7 @@ def node_parameters(plan: WellPlan, bundle: SegmentBundle) -> np.ndarray:
     if sim.material_damping_length is not None:
         # c_m = 2 zeta sqrt(k m) L_ref / L: the viscosity c_m L / A of a segment of L_ref
         # on every segment, so the damping does not change with the mesh
-        scale = damping_scale(sim, bundle)
+        scale = damping_scale(sim.material_damping_length, bundle)
         NP[L.NP_CA] *= scale
         NP[L.NP_CT] *= scale
     NP[L.NP_W] = bundle.weight_buoyed
@@ -44,11 +44,12 @@ def node_parameters(plan: WellPlan, bundle: SegmentBundle) -> np.ndarray:
     return NP
 
 
-def damping_scale(sim, bundle: SegmentBundle) -> np.ndarray:
-    """L_ref / L of every segment (simulation.material_damping_length); ones when unset."""
-    if sim.material_damping_length is None:
+def damping_scale(reference_length: float | None, bundle: SegmentBundle) -> np.ndarray:
+    """L_ref / L of every segment (L_ref: simulation.material_damping_length); ones when
+    unset."""
+    if reference_length is None:
         return np.ones(bundle.n)
-    return sim.material_damping_length / bundle.length
+    return reference_length / bundle.length
 
 
 def chain_scalars(bundle: SegmentBundle, SP: np.ndarray) -> None:
