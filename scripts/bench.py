@@ -61,7 +61,8 @@ from drillsim.config.loader import load_plan
 from drillsim import simulation
 from drillsim.stability import model_step_limit
 plan, seg, duration, out, mode = sys.argv[1], sys.argv[2], float(sys.argv[3]), sys.argv[4], sys.argv[5]
-overrides = [f"simulation.segment_length={seg}", f"operation.mode={mode}"] + sys.argv[6:]
+overrides = ([f"simulation.segment_length={seg}", f"operation.mode={mode}",
+              f"simulation.duration={duration}"] + sys.argv[6:])
 loaded = load_plan(plan, overrides)
 t_load = time.perf_counter()
 # compile (or load from cache) with a tiny run first
