@@ -7,6 +7,10 @@ rotary speeds (rpm) and build/turn rates (deg/30 m), which follow drilling pract
 (`drillsim.params`, `drillsim.parameters`) convert the plan units to strict SI (rad,
 rad/s) with the factors below, once, when the model is built.
 
+A unit string read before is not parsed again: `drillsim.unit_memo` keeps pint's value
+for it on disk, so a plan whose strings are all known starts without importing pint
+(about 0.2 s of every command's start). The values are pint's to the bit.
+
 The conversion factors of the program live here and nowhere else. Each name says which
 way it converts (`RPM_TO_RAD_S` multiplies a value in rpm to give rad/s), so no module
 needs a private `RPM` whose direction the reader has to guess.
@@ -19,6 +23,8 @@ import re
 import sys
 import warnings
 from functools import lru_cache
+
+from drillsim import unit_memo
 
 
 def _import_pint():
@@ -39,7 +45,12 @@ def _import_pint():
     return pint
 
 
-pint = _import_pint()
+@lru_cache(maxsize=1)
+def _pint():
+    """pint, imported on first use: a plan whose unit strings were all read before
+    (drillsim.unit_memo) never needs it, and its import with the registry is about
+    0.2 s of every command's start."""
+    return _import_pint()
 
 # --------------------------------------------------------------------------- factors
 # rad per deg:  a [rad] = a [deg] * pi / 180
@@ -64,6 +75,7 @@ _DEFINITIONS = [
 
 @lru_cache(maxsize=1)
 def registry() -> pint.UnitRegistry:
+    pint = _pint()
     try:
         # the parsed definitions are cached on disk: 0.05 s to build instead of 0.15 s
         ureg = pint.UnitRegistry(autoconvert_offset_to_baseunit=True, cache_folder=":auto:")
@@ -163,18 +175,18 @@ def _field_spelling(text: str) -> str:
     return _CENTIPOISE.sub("cP", text)
 
 
-_MASS = pint.util.UnitsContainer({"[mass]": 1})
-
-
 def _weight_if_mass(quantity, kind: str, value: object):
     """A pound mass where a force is expected ('13.5 klb', '40000 lb' for a WOB or a
     hookload) is the weight of that mass at standard gravity, as drillers mean it:
     W = m g_n, so 1 klb reads as 1 klbf. Says so in a UnitNotice. Other masses (kg, t)
-    stay a wrong dimension; any other quantity is returned unchanged."""
+    stay a wrong dimension; any other quantity is returned unchanged. Returns
+    (quantity, whether it noticed)."""
+    pint = _pint()
     if kind != "force" or not isinstance(quantity, pint.Quantity):
-        return quantity
-    if quantity.dimensionality != _MASS or not str(quantity.units).endswith("pound"):
-        return quantity  # pound, kilopound only
+        return quantity, False
+    mass = pint.util.UnitsContainer({"[mass]": 1})
+    if quantity.dimensionality != mass or not str(quantity.units).endswith("pound"):
+        return quantity, False  # pound, kilopound only
     # W = m g_n  (g_n = 9.80665 m/s2, the standard gravity that defines lbf)
     weight = (quantity * registry().Quantity(1, "standard_gravity")).to("N")
     as_force = f"{quantity.magnitude:g} {quantity.units:~}f"  # lb -> lbf, klb -> klbf
@@ -182,7 +194,7 @@ def _weight_if_mass(quantity, kind: str, value: object):
         f"{value!r} is a mass where a force is expected: read as the weight of that mass, "
         f"{as_force} ({weight.magnitude / 1e3:.4g} kN); write '{as_force}' to say so"),
         stacklevel=4)
-    return weight
+    return weight, True
 
 
 def to_plan_unit(value: object, kind: str) -> float:
@@ -196,6 +208,10 @@ def to_plan_unit(value: object, kind: str) -> float:
     if isinstance(value, (int, float)):
         result = float(value)
     elif isinstance(value, str):
+        # a string read before gives pint's value again without pint (drillsim.unit_memo)
+        known = unit_memo.memo().get(kind, value)
+        if known is not None:
+            return known
         if "," in value:  # pint drops the comma: '1,5 m' would be read as 15 m
             raise UnitParseError(
                 f"cannot read {value!r} as {_article(kind)}: use a decimal point, not a "
@@ -204,13 +220,14 @@ def to_plan_unit(value: object, kind: str) -> float:
         text = _PER_NUMBER.sub(lambda m: f"/({m.group(1)} {m.group(2)})", value.strip())
         text = _field_spelling(text)
         ureg = registry()
+        pint = _pint()
         try:
             quantity = ureg.Quantity(text)
         except Exception as exc:  # pint raises several types for unparsable text
             raise UnitParseError(
                 f"cannot read {value!r} as {_article(kind)}: {exc}; use {example}"
             ) from None
-        quantity = _weight_if_mass(quantity, kind, value)
+        quantity, noticed = _weight_if_mass(quantity, kind, value)
         try:
             if not isinstance(quantity, pint.Quantity):
                 result = float(quantity)
@@ -231,6 +248,8 @@ def to_plan_unit(value: object, kind: str) -> float:
         raise UnitParseError(f"expected {_article(kind)} ({example}), got {value!r}")
     if not math.isfinite(result):
         raise UnitParseError(f"{value!r} is not a finite number")
+    if isinstance(value, str) and not noticed:  # a note is shown each time: not kept
+        unit_memo.memo().put(kind, value, result)
     return result
 
 

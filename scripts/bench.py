@@ -27,7 +27,9 @@ Side by side (issue 16): `--against REV` exports the git revision REV to a tempo
 folder and runs the speed cases on it and on this tree, interleaved in one invocation
 (best of `--repeats`), with the same plan files (this tree's), each tree with its own
 numba cache, and prints the ratio this/REV: of the whole run loop (wall and CPU) and of
-the fixed-step kernel alone (the time the loop spends in run_chunk, apart from writing).
+the fixed-step kernel alone (the time the loop spends in run_chunk, apart from writing);
+then a cached `drillsim run` of 1 s from a fresh process, each tree's in turn (median
+and minimum wall time, median CPU time, of 5 x repeats runs each).
 
 Usage:  python scripts/bench.py [--duration 20] [--json]
             [--section all|speed|responsiveness|laws|implicit]
@@ -386,6 +388,7 @@ def side_by_side(rev: str, env: dict, duration: float, repeats: int, as_json: bo
                     best[key]["kernel_ns_per_node_step"] = min(
                         best[key].get("kernel_ns_per_node_step", math.inf),
                         r["kernel_ns_per_node_step"])
+        startup = cli_run_side_by_side(trees, envs, out, repeats)
     rows = []
     for seg, mode in SPEED_CASES:
         this, that = best[(seg, mode, "this")], best[(seg, mode, label)]
@@ -405,7 +408,8 @@ def side_by_side(rev: str, env: dict, duration: float, repeats: int, as_json: bo
                      "speedup_cpu": this["realtime_factor_cpu"] / that["realtime_factor_cpu"]})
     if as_json:
         print(json.dumps({"machine": machine(), "against": label, "duration": duration,
-                          "repeats": repeats, "cases": rows}, indent=2))
+                          "repeats": repeats, "cases": rows, "cli_run_1s": startup},
+                         indent=2))
         return
     print(f"machine: {machine()}; this tree against {label}, {duration:g} s simulated, "
           f"best of {repeats}" + (f"; this tree with {' '.join(this_overrides)}"
@@ -421,6 +425,44 @@ def side_by_side(rev: str, env: dict, duration: float, repeats: int, as_json: bo
               f"{row['this_ns_per_node_step']:>19.1f}{row[f'{label}_ns_per_node_step']:>9.1f}"
               f"{row['speedup_cpu']:>11.2f}{row['this_kernel_ns_per_node_step']:>16.1f}"
               f"{row[f'{label}_kernel_ns_per_node_step']:>9.1f}{row['speedup_kernel']:>14.2f}")
+    this, that = startup["this"], startup[label]
+    print(f"`drillsim run` of 1 s simulated from a fresh process, interleaved, "
+          f"{len(this['walls'])} each: median {this['median']:.2f} s this (min "
+          f"{this['min']:.2f}), {that['median']:.2f} s {label} (min {that['min']:.2f}); "
+          f"ratio of medians {that['median'] / this['median']:.2f}, of CPU medians "
+          f"{that['cpu_median'] / this['cpu_median']:.2f}")
+
+
+def cli_run_side_by_side(trees: dict, envs: dict, out: str, repeats: int) -> dict:
+    """A cached `drillsim run` of 1 s simulated from a fresh process, each tree's CLI in
+    turn (its bytecode compiled first, as a user's first import writes it), CLI_REPEATS
+    x repeats runs each: median and minimum of the wall time, median of the CPU time."""
+    import resource
+    import statistics
+
+    for tree in trees.values():
+        subprocess.run([sys.executable, "-m", "compileall", "-q", str(Path(tree) / "drillsim")],
+                       check=False, capture_output=True)
+    code = "from drillsim.cli import app; app()"
+    cmd = ["run", str(PLAN), "-o", out, "--overwrite", "--duration", "1", "--quiet"]
+    walls: dict = {name: [] for name in trees}
+    cpus: dict = {name: [] for name in trees}
+    for name in trees:  # a first run each, untimed (kernels loaded, unit strings read)
+        subprocess.run([sys.executable, "-c", code, *cmd], env=envs[name], cwd=trees[name],
+                       capture_output=True, check=True)
+    for _ in range(CLI_REPEATS * repeats):
+        for name in trees:
+            before = resource.getrusage(resource.RUSAGE_CHILDREN)
+            t0 = time.perf_counter()
+            subprocess.run([sys.executable, "-c", code, *cmd], env=envs[name],
+                           cwd=trees[name], capture_output=True, check=True)
+            walls[name].append(time.perf_counter() - t0)
+            after = resource.getrusage(resource.RUSAGE_CHILDREN)
+            cpus[name].append(after.ru_utime + after.ru_stime
+                              - before.ru_utime - before.ru_stime)
+    return {name: {"walls": walls[name], "median": statistics.median(walls[name]),
+                   "min": min(walls[name]), "cpu_median": statistics.median(cpus[name])}
+            for name in trees}
 
 
 # (segment length, mode, target real-time factor): about 1000 and 3000 nodes
