@@ -141,6 +141,17 @@ def chunk_layout(ds) -> ChunkLayout:
     return ChunkLayout(rows, ds.dtype, tuple(ds.shape[1:]), direct)
 
 
+def created_layout(rows: int, dtype, trailing: tuple = ()) -> ChunkLayout:
+    """The ChunkLayout of a dataset the writer creates with `rows` per chunk, `dtype`
+    and COMPRESSION, known without asking HDF5 (its property lists cost about 0.1 ms a
+    dataset, 4-5 ms of every run; tests/output/test_write_chunks.py checks the two
+    agree for every dataset of a run file)."""
+    dtype = np.dtype(dtype)
+    direct = (bool(rows) and COMPRESSION["shuffle"] and COMPRESSION["compression"] == "gzip"
+              and dtype.kind == "f")
+    return ChunkLayout(rows, dtype, tuple(trailing), direct)
+
+
 def write_chunks(ds, first: int, values: np.ndarray, layout: ChunkLayout | None = None) -> None:
     """ds[first:first + len(values)] = values, written as whole compressed chunks.
 
@@ -212,7 +223,7 @@ class RunWriter:
     failed: bool = False  # a write failed: the file ends at its last good write
     _io: object = None  # the writer thread (concurrent.futures executor), made on demand
     _inflight: object = None  # the write in flight (a Future)
-    # dataset -> ChunkLayout, read at its first write (every copy of the file has them)
+    # dataset -> ChunkLayout, known from its creation (every copy of the file has them)
     _layouts: dict = field(default_factory=dict)
 
     @classmethod
@@ -289,6 +300,7 @@ class RunWriter:
                                   chunks=(self.string_chunk, n),
                                   dtype=node_dtype(name),
                                   **COMPRESSION)
+            self._layouts[name] = created_layout(self.string_chunk, node_dtype(name), (n,))
             self._describe(ds, units, desc)
             ds.dims[0].attach_scale(string_time)
             ds.dims[1].attach_scale(md)
@@ -305,6 +317,7 @@ class RunWriter:
     def _create_time(self, f, name: str, chunk: int, description: str):
         ds = f.create_dataset(name, shape=(0,), maxshape=(None,), dtype="f8",
                               chunks=(chunk,), **COMPRESSION)
+        self._layouts[name] = created_layout(chunk, "f8")
         self._describe(ds, "s", description)
         return ds
 
@@ -318,8 +331,10 @@ class RunWriter:
 
     def _create(self, f, name, units, desc, dtype=None):
         """A full-rate time series, attached to the `time` scale of its group."""
+        dtype = dtype or self._channel_dtype(name)
         ds = f.create_dataset(name, shape=(0,), maxshape=(None,), chunks=(self.block,),
-                              dtype=dtype or self._channel_dtype(name), **COMPRESSION)
+                              dtype=dtype, **COMPRESSION)
+        self._layouts[name] = created_layout(self.block, dtype)
         self._describe(ds, units, desc)
         ds.dims[0].attach_scale(f[f"{name.split('/')[0]}/time"])
 

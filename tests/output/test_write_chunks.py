@@ -68,3 +68,24 @@ def test_files_are_as_compact_as_hdf5s_own_deflate(tmp_path):
         theirs = ds.id.get_storage_size()
     assert ours <= 1.03 * theirs, (ours, theirs)
     assert ours < 0.9 * values.nbytes, (ours, values.nbytes)
+
+
+@pytest.mark.parametrize("precision, every", [("float64", 1), ("float32", 7)])
+def test_the_layouts_the_writer_knows_are_the_files(tmp_path, precision, every):
+    """RunWriter keeps each dataset's ChunkLayout from its creation instead of asking
+    HDF5 at the first write: for every chunked dataset of a run file (motor, agitator and
+    extra series included) it must be what the file says."""
+    from drillsim.output import RunWriter, chunk_layout
+
+    series = (("operation/phase", "1", "phase number", "i1"),
+              ("operation/surface_rpm", "rpm", "set point", "f8"))
+    writer = RunWriter.create(tmp_path / "r.h5", np.linspace(10.0, 970.0, 97), "{}", {}, {},
+                              motor=True, agitator=True, every=every, precision=precision,
+                              series=series)
+    with h5py.File(tmp_path / "r.h5", "r") as f:
+        chunked = []
+        f.visititems(lambda name, obj: chunked.append(name)
+                     if isinstance(obj, h5py.Dataset) and obj.chunks else None)
+        assert len(chunked) > 40 and sorted(chunked) == sorted(writer._layouts)
+        for name in chunked:
+            assert writer._layouts[name] == chunk_layout(f[name]), name
