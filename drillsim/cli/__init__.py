@@ -9,7 +9,16 @@ imports `_app`, and nothing imports this package but the console script
 
 from __future__ import annotations
 
-from drillsim.cli import (
+import os
+
+# One BLAS thread, unless the user asks for more: drillsim's linear algebra is small (a
+# tridiagonal eigenvalue problem at start-up, least squares on a few parameters), and
+# OpenBLAS's thread pools (numpy's and scipy's, one thread per core each) cost a
+# command 0.3-0.4 s of CPU at start-up, spinning beside the work (scripts/bench.py).
+# Set before the commands import numpy; the environment a sweep's workers inherit.
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+from drillsim.cli import (  # noqa: E402  (after the BLAS setting)
     fit_agitator,
     init,
     plot,
