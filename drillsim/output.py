@@ -28,7 +28,8 @@ the one after it, with complete = false. (Appending in place cannot promise that
 writes its index and superblock when the file is closed, and a kill in between left a
 file h5py could not open.) Because each write copies the file, writes are spaced by
 wall time (CHECKPOINT_SECONDS, and their copying at most CHECKPOINT_COST_FRACTION of
-the run's wall time); the samples in between wait in memory (at most PENDING_BYTES_MAX), so a SIGKILL
+the run's wall time; the first block is written as soon as it is complete); the samples
+in between wait in memory (at most PENDING_BYTES_MAX), so a SIGKILL
 loses at most the samples of the last quarter second or so of wall time; every orderly end
 (complete, SIGINT/SIGTERM, a failure) writes them with the closing attributes. Samples
 are written in whole blocks of `block` rows (about 1000 samples, one compressed HDF5
@@ -43,6 +44,7 @@ from __future__ import annotations
 
 import errno
 import json
+import math
 import os
 import shutil
 import time as _time
@@ -217,7 +219,10 @@ class RunWriter:
     CHECKPOINT_COST_FRACTION = 0.05
     PENDING_BYTES_MAX = 64 * 1024 * 1024  # samples in memory that force a write
     pending_bytes: int = 0
-    last_write: float = field(default_factory=_time.monotonic)
+    # monotonic time of the last write; none yet: the first complete block goes to the
+    # file at once (the file is then nearly empty, its copy free), in the writer thread
+    # while the kernel computes the next, instead of waiting out CHECKPOINT_SECONDS
+    last_write: float = -math.inf
     copy_cost: float = 0.0  # wall seconds the last write spent copying the file
     taken: int = 0  # output samples handed to a write (written, or in flight)
     failed: bool = False  # a write failed: the file ends at its last good write
