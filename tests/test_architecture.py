@@ -9,7 +9,9 @@
   module, else to pkg.
 - The CLI is layered one way (STYLE.md items 1 and 17): only drillsim.cli/__init__
   imports the command modules, each command module imports drillsim.cli._app and no
-  other command, nothing outside drillsim/cli imports drillsim.cli, and the CLI reaches
+  other command, nothing outside drillsim/cli imports drillsim.cli (but
+  drillsim/__main__.py, `python -m drillsim`, an entry point like the console script),
+  and the CLI reaches
   the rest of drillsim through drillsim.api plus a few named presentation helpers.
 
 The kernel boundary (drillsim/kernels imports nothing of pydantic, h5py, typer, yaml or
@@ -191,7 +193,9 @@ def test_cli_imports_go_one_way():
         cli_imports = {m for m in graph[command] if m.startswith("drillsim.cli")}
         assert cli_imports == {"drillsim.cli._app"}, f"{command} imports {cli_imports}"
     assert not {m for m in graph["drillsim.cli._app"] if m.startswith("drillsim.cli")}
+    # drillsim.__main__ is `python -m drillsim`, an entry point like the console script
     outside = sorted(m for m, targets in graph.items() if not m.startswith("drillsim.cli")
+                     and m != "drillsim.__main__"
                      and any(t.startswith("drillsim.cli") for t in targets))
     assert outside == [], f"{outside} import the command line"
 
