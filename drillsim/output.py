@@ -187,6 +187,21 @@ def write_chunks(ds, first: int, values: np.ndarray, layout: ChunkLayout | None 
                                   deflate.zlib_compress(shuffled, level))
 
 
+def write_text_attributes(obj, values: dict[str, str]) -> None:
+    """obj.attrs[name] = text for each item, as h5py writes a str (a scalar
+    variable-length UTF-8 string), through HDF5's attribute calls directly: h5py's
+    attrs[...] costs about 0.1 ms an attribute, and a run's layout has some 120 of
+    them. For a new object only (an existing attribute of that name is not replaced);
+    tests/output/test_write_chunks.py checks the types against h5py's."""
+    vlen = h5py.string_dtype("utf-8")
+    file_type = h5py.h5t.py_create(vlen, logical=True)
+    memory_type = h5py.h5t.py_create(vlen)
+    scalar = h5py.h5s.create(h5py.h5s.SCALAR)
+    for name, text in values.items():
+        attribute = h5py.h5a.create(obj.id, name.encode(), file_type, scalar)
+        attribute.write(np.array(text, dtype=vlen), mtype=memory_type)
+
+
 @dataclass
 class RunWriter:
     """Writes the samples of a run to an HDF5 file in whole blocks, opening it only for
@@ -315,9 +330,9 @@ class RunWriter:
 
     @staticmethod
     def _describe(ds, units: str, description: str) -> None:
-        ds.attrs["units"] = units
-        ds.attrs["description"] = description
-        ds.attrs["long_name"] = description  # the CF name of the attribute
+        write_text_attributes(ds, {"units": units, "description": description,
+                                   # the CF name of the attribute
+                                   "long_name": description})
 
     def _create_time(self, f, name: str, chunk: int, description: str):
         ds = f.create_dataset(name, shape=(0,), maxshape=(None,), dtype="f8",

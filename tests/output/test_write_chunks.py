@@ -89,3 +89,30 @@ def test_the_layouts_the_writer_knows_are_the_files(tmp_path, precision, every):
         assert len(chunked) > 40 and sorted(chunked) == sorted(writer._layouts)
         for name in chunked:
             assert writer._layouts[name] == chunk_layout(f[name]), name
+
+
+def test_text_attributes_are_as_h5py_writes_a_str(tmp_path):
+    """write_text_attributes (the layout's units and descriptions, HDF5's calls directly)
+    gives what h5py's attrs[name] = str gives: a scalar variable-length UTF-8 string of
+    the same value, read back as str."""
+    from drillsim.output import write_text_attributes
+
+    values = {"units": "m/s", "description": "velocity of the node, +down (é, µ)",
+              "long_name": ""}
+    with h5py.File(tmp_path / "a.h5", "w") as f:
+        mine = f.create_dataset("mine", shape=(3,), dtype="f8")
+        theirs = f.create_dataset("theirs", shape=(3,), dtype="f8")
+        write_text_attributes(mine, values)
+        for name, text in values.items():
+            theirs.attrs[name] = text
+    with h5py.File(tmp_path / "a.h5", "r") as f:
+        for name, text in values.items():
+            assert f["mine"].attrs[name] == text and isinstance(f["mine"].attrs[name], str)
+            a = h5py.h5a.open(f["mine"].id, name.encode())
+            b = h5py.h5a.open(f["theirs"].id, name.encode())
+            assert a.get_type() == b.get_type()  # H5Tequal
+            ta, tb = a.get_type(), b.get_type()
+            assert (ta.is_variable_str(), ta.get_cset()) == (tb.is_variable_str(),
+                                                             tb.get_cset()) == (True, 1)
+            assert (a.get_space().get_simple_extent_type()
+                    == b.get_space().get_simple_extent_type() == h5py.h5s.SCALAR)
