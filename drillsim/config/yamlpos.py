@@ -251,6 +251,17 @@ def yaml_error_problem(exc: yaml.YAMLError) -> Problem:
     return Problem(path="", message=f"YAML syntax error: {text}", line=line, column=column)
 
 
+# libyaml's parser (PyYAML's C extension), when PyYAML was built with it: about 8x
+# faster than the pure-Python one (10 against 1.2 ms for the shipped plan, a sizeable part
+# of a short sweep case). Used for documents it reads without an error and without the
+# line breaks editors do not show (NEL, LINE and PARAGRAPH SEPARATOR, CR), where its
+# marks (line, column) are what editor_position gives for PyYAML's: anything else, every
+# error included, goes through the pure-Python parser, whose messages the error tests
+# know. The values are built by the same SafeConstructor either way.
+_FAST_LOADER = getattr(yaml, "CSafeLoader", None)
+_EDITOR_INVISIBLE_BREAKS = ("\x85", "\u2028", "\u2029", "\r")
+
+
 def parse_yaml(
     text: str, source: str | None = None, line_offset: int = 0
 ) -> tuple[object, PositionMap, list[Problem]]:
@@ -261,9 +272,20 @@ def parse_yaml(
     column. `line_offset` is added to every line: the line of the text's first line in
     an enclosing file, less one (a plan embedded in a study file as a block scalar).
     """
+    if _FAST_LOADER is not None and not any(ch in text for ch in _EDITOR_INVISIBLE_BREAKS):
+        try:
+            return _parse_with(_FAST_LOADER, text, source, line_offset)
+        except Exception:  # noqa: BLE001 - the pure-Python parser reports it as before
+            pass
+    return _parse_with(yaml.SafeLoader, text, source, line_offset)
+
+
+def _parse_with(loader_class, text: str, source: str | None,
+                line_offset: int) -> tuple[object, PositionMap, list[Problem]]:
+    """parse_yaml with the given PyYAML loader class."""
     try:
         # the reader checks the characters at once: a control character raises here
-        loader = yaml.SafeLoader(text)
+        loader = loader_class(text)
     except yaml.YAMLError as exc:
         problem = yaml_error_problem(exc)
         position, character = getattr(exc, "position", None), getattr(exc, "character", None)
