@@ -20,7 +20,15 @@ cases of about 150 s simulated at this machine's ~200x real time, and two worker
 cores are not quite twice as fast as one (shared memory bandwidth and disk). 300 s
 (W ~ 9 s) leaves a margin. The demo's own 3 s cases would be all overhead (ratio ~1).
 
+Many short cases (`--many N`, issue 16: "a 200-case sweep runs in seconds"): a study of
+N cases of --duration (default 5 s here) simulated, the lumped 30 m mesh drilling with
+the agitator's frequency and force amplitude varied (a grid of 10 frequencies x N/10
+amplitudes), run with `--workers 2` (best of --repeat); prints the wall time and the
+wall time per case, which is then mostly the cost of a run around its kernel (building
+the model, creating, writing and summarising the file).
+
 Usage:  python scripts/bench_sweep.py [--duration 300] [--repeat 5] [--json]
+        python scripts/bench_sweep.py --many 200 [--duration 5] [--repeat 3] [--json]
 """
 
 from __future__ import annotations
@@ -61,11 +69,18 @@ def sweep(study: Path, out: Path, *args: str) -> tuple[float, dict]:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--duration", type=float, default=300.0,
-                        help="simulated seconds per case (default 300)")
+    parser.add_argument("--duration", type=float, default=None,
+                        help="simulated seconds per case (default 300; 5 with --many)")
+    parser.add_argument("--many", type=int, default=0, metavar="N",
+                        help="time a sweep of N short cases with --workers 2 instead")
     parser.add_argument("--repeat", type=int, default=5, help="sweeps per worker count")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     args = parser.parse_args()
+    if args.many:
+        many_cases(args.many, 5.0 if args.duration is None else args.duration, args.repeat,
+                   args.json)
+        return
+    args.duration = 300.0 if args.duration is None else args.duration
 
     demo = yaml.safe_load(DEMO.read_text())
     grid = dict(demo["grid"])
@@ -123,6 +138,41 @@ def main() -> None:
               "(target < 5 s, none)")
     if not result["all_ok"]:
         raise SystemExit("some cases failed")
+
+
+def many_cases(n_cases: int, duration: float, repeat: int, as_json: bool) -> None:
+    """`--many`: a sweep of n_cases short cases, --workers 2, best of `repeat`."""
+    amplitudes = max(1, -(-n_cases // 10))
+    grid = {"operation.mode": ["drilling"], "simulation.duration": [duration],
+            "simulation.lump_short_components": [True],
+            "string.agitator.frequency": [f"{8 + k * 0.5:g} Hz" for k in range(10)],
+            "string.agitator.force_amplitude": [f"{5 + 2 * k} kN" for k in range(amplitudes)]}
+    with tempfile.TemporaryDirectory(prefix="drillsim-bench-sweep-") as tmp:
+        tmp = Path(tmp)
+        study = tmp / "many.yaml"
+        study.write_text(yaml.safe_dump({"base": str(PLAN), "grid": grid,
+                                         "output": str(tmp / "unused")}, sort_keys=False))
+        subprocess.run([sys.executable, "-m", "drillsim.cli", "run", str(PLAN), "-o",
+                        str(tmp / "warm.h5"), "--duration", "0.05", "--quiet"],
+                       check=False, capture_output=True)
+        walls = []
+        for k in range(repeat):
+            if k:
+                shutil.rmtree(tmp / f"out{k - 1}")
+            wall, outcome = sweep(study, tmp / f"out{k}", "--workers", "2")
+            if outcome["ran"] != len(outcome["cases"]):
+                raise SystemExit(f"not every case ran: {outcome}")
+            walls.append(wall)
+        cases = len(outcome["cases"])
+    best = min(walls)
+    result = {"cases": cases, "duration_per_case_s": duration, "workers": 2,
+              "walls_s": walls, "best_s": best, "per_case_s": best / cases}
+    if as_json:
+        print(json.dumps(result, indent=2))
+        return
+    print(f"{cases} cases of {duration:g} s simulated (lumped 30 m, drilling), --workers 2, "
+          f"{os.cpu_count()} cores: best {best:.2f} s (runs: "
+          f"{', '.join(f'{w:.2f}' for w in walls)}), {1e3 * best / cases:.0f} ms a case")
 
 
 if __name__ == "__main__":
