@@ -67,6 +67,18 @@ def sweep(study: Path, out: Path, *args: str) -> tuple[float, dict]:
     return wall, json.loads(proc.stdout)
 
 
+def study_with_warm_cache(tmp: Path, name: str, grid: dict) -> Path:
+    """A study file `name` in tmp with the shipped plan as base and `grid`; the numba cache
+    warmed first (a compile would land in the first timed sweep otherwise)."""
+    study = tmp / name
+    study.write_text(yaml.safe_dump({"base": str(PLAN), "grid": grid,
+                                     "output": str(tmp / "unused")}, sort_keys=False))
+    subprocess.run([sys.executable, "-m", "drillsim.cli", "run", str(PLAN), "-o",
+                    str(tmp / "warm.h5"), "--duration", "0.05", "--quiet"],
+                   check=False, capture_output=True)
+    return study
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--duration", type=float, default=None,
@@ -87,13 +99,7 @@ def main() -> None:
     grid["simulation.duration"] = [args.duration]
     with tempfile.TemporaryDirectory(prefix="drillsim-bench-sweep-") as tmp:
         tmp = Path(tmp)
-        study = tmp / "agitator_bench.yaml"
-        study.write_text(yaml.safe_dump({"base": str(PLAN), "grid": grid,
-                                         "output": str(tmp / "unused")}, sort_keys=False))
-        # warm the numba cache (a compile would land in the first timed sweep otherwise)
-        subprocess.run([sys.executable, "-m", "drillsim.cli", "run", str(PLAN), "-o",
-                        str(tmp / "warm.h5"), "--duration", "0.05", "--quiet"],
-                       check=False, capture_output=True)
+        study = study_with_warm_cache(tmp, "agitator_bench.yaml", grid)
         times: dict[int, list[float]] = {1: [], 2: []}
         n = 0
         for _ in range(args.repeat):
@@ -149,12 +155,7 @@ def many_cases(n_cases: int, duration: float, repeat: int, as_json: bool) -> Non
             "string.agitator.force_amplitude": [f"{5 + 2 * k} kN" for k in range(amplitudes)]}
     with tempfile.TemporaryDirectory(prefix="drillsim-bench-sweep-") as tmp:
         tmp = Path(tmp)
-        study = tmp / "many.yaml"
-        study.write_text(yaml.safe_dump({"base": str(PLAN), "grid": grid,
-                                         "output": str(tmp / "unused")}, sort_keys=False))
-        subprocess.run([sys.executable, "-m", "drillsim.cli", "run", str(PLAN), "-o",
-                        str(tmp / "warm.h5"), "--duration", "0.05", "--quiet"],
-                       check=False, capture_output=True)
+        study = study_with_warm_cache(tmp, "many.yaml", grid)
         walls = []
         for k in range(repeat):
             if k:
