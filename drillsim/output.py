@@ -245,6 +245,11 @@ class RunWriter:
     _inflight: object = None  # the write in flight (a Future)
     # dataset -> ChunkLayout, known from its creation (every copy of the file has them)
     _layouts: dict = field(default_factory=dict)
+    # while the layout is made (_new_chunked): the first dataset's property lists and
+    # type of each kind, the groups, the time scales by name
+    _kinds: dict = field(default_factory=dict)
+    _groups_made: dict = field(default_factory=dict)
+    _scales: dict = field(default_factory=dict)
 
     @classmethod
     def create(cls, path: Path, md_nodes: np.ndarray, config_yaml: str, resolved: dict,
@@ -285,7 +290,35 @@ class RunWriter:
     def _channel_dtype(self, name: str) -> str:
         return "f8" if name in FLOAT64_ALWAYS else PRECISIONS[self.precision]
 
+    def _new_chunked(self, f, name: str, rows: int, dtype, trailing: tuple = ()):
+        """An empty chunked dataset `name` of `rows` per chunk (extendable along its
+        first axis; `trailing` the other axes), COMPRESSION'ed, its ChunkLayout kept. The
+        first of each kind (chunk shape and type) is made by h5py; the others with
+        HDF5's calls and that one's property lists and type (h5py's create_dataset costs
+        about 0.25 ms, a run's layout has some forty; tests/output/test_write_chunks.py
+        checks the property lists)."""
+        kind = (rows, trailing, np.dtype(dtype).str)
+        made = self._kinds.get(kind)
+        if made is None:
+            ds = f.create_dataset(name, shape=(0,) + trailing, maxshape=(None,) + trailing,
+                                  chunks=(rows,) + trailing, dtype=dtype, **COMPRESSION)
+            self._kinds[kind] = (ds.id.get_create_plist(), ds.id.get_type())
+        else:
+            dcpl, type_id = made
+            parent, _, base = name.rpartition("/")
+            group = self._groups_made.get(parent)
+            if group is None:
+                group = self._groups_made[parent] = f.require_group(parent) if parent else f
+            space = h5py.h5s.create_simple((0,) + trailing,
+                                           (h5py.h5s.UNLIMITED,) + trailing)
+            ds = h5py.Dataset(h5py.h5d.create(group.id, base.encode(), type_id, space,
+                                              dcpl=dcpl))
+        self._layouts[name] = created_layout(rows, dtype, trailing)
+        return ds
+
     def _create_layout(self, md_nodes, config_yaml, resolved, settings) -> None:
+        # what _new_chunked made first of each kind, the groups, the time scales
+        self._kinds, self._groups_made, self._scales = {}, {}, {}
         f = h5py.File(self.path, "w")
         f.attrs["drillsim_version"] = __version__
         f.attrs["config_yaml"] = config_yaml
@@ -316,17 +349,14 @@ class RunWriter:
         n = self.n_nodes
         for name, _, units, desc in NODE_CHANNELS:
             # along-string histories in float32 (7 digits), whatever the precision
-            ds = f.create_dataset(name, shape=(0, n), maxshape=(None, n),
-                                  chunks=(self.string_chunk, n),
-                                  dtype=node_dtype(name),
-                                  **COMPRESSION)
-            self._layouts[name] = created_layout(self.string_chunk, node_dtype(name), (n,))
+            ds = self._new_chunked(f, name, self.string_chunk, node_dtype(name), (n,))
             self._describe(ds, units, desc)
             ds.dims[0].attach_scale(string_time)
             ds.dims[1].attach_scale(md)
         for name, units, desc, dtype in self.series:
             self._create(f, name, units, desc, dtype=dtype)
         f.close()
+        self._kinds, self._groups_made, self._scales = {}, {}, {}
 
     @staticmethod
     def _describe(ds, units: str, description: str) -> None:
@@ -335,9 +365,8 @@ class RunWriter:
                                    "long_name": description})
 
     def _create_time(self, f, name: str, chunk: int, description: str):
-        ds = f.create_dataset(name, shape=(0,), maxshape=(None,), dtype="f8",
-                              chunks=(chunk,), **COMPRESSION)
-        self._layouts[name] = created_layout(chunk, "f8")
+        ds = self._new_chunked(f, name, chunk, "f8")
+        self._scales[name] = ds
         self._describe(ds, "s", description)
         return ds
 
@@ -352,11 +381,9 @@ class RunWriter:
     def _create(self, f, name, units, desc, dtype=None):
         """A full-rate time series, attached to the `time` scale of its group."""
         dtype = dtype or self._channel_dtype(name)
-        ds = f.create_dataset(name, shape=(0,), maxshape=(None,), chunks=(self.block,),
-                              dtype=dtype, **COMPRESSION)
-        self._layouts[name] = created_layout(self.block, dtype)
+        ds = self._new_chunked(f, name, self.block, dtype)
         self._describe(ds, units, desc)
-        ds.dims[0].attach_scale(f[f"{name.split('/')[0]}/time"])
+        ds.dims[0].attach_scale(self._scales[f"{name.split('/')[0]}/time"])
 
     def string_rows(self, rows: int) -> int:
         """Along-string samples among the first `rows` output samples: those whose index

@@ -89,6 +89,24 @@ def test_the_layouts_the_writer_knows_are_the_files(tmp_path, precision, every):
         assert len(chunked) > 40 and sorted(chunked) == sorted(writer._layouts)
         for name in chunked:
             assert writer._layouts[name] == chunk_layout(f[name]), name
+        # the datasets made with HDF5's calls (all but the first of each kind) are what
+        # h5py's create_dataset makes: property lists, type, shape and maximum shape
+        # (both files read back: HDF5 reports some properties of a reopened dataset
+        # differently from a new one's)
+        with h5py.File(tmp_path / "reference.h5", "w") as g:
+            for name in chunked:
+                ds = f[name]
+                g.create_dataset(name, shape=ds.shape, maxshape=ds.maxshape,
+                                 chunks=ds.chunks, dtype=ds.dtype, **COMPRESSION)
+        with h5py.File(tmp_path / "reference.h5", "r") as g:
+            for name in chunked:
+                ds, ref = f[name], g[name]
+                assert ds.id.get_create_plist().equal(ref.id.get_create_plist()), name
+                assert ds.id.get_type() == ref.id.get_type(), name
+                assert (ds.shape, ds.maxshape) == (ref.shape, ref.maxshape), name
+                assert ds.compression == "gzip" and ds.shuffle, name
+                # no timestamps, as h5py makes them (a file's bytes not its date's)
+                assert h5py.h5o.get_info(ds.id).mtime == 0, name
 
 
 def test_text_attributes_are_as_h5py_writes_a_str(tmp_path):
