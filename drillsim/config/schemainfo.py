@@ -11,6 +11,7 @@ import types
 import typing
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from functools import lru_cache
 
 from pydantic import BaseModel
 
@@ -50,8 +51,8 @@ class Node:
         models = [chosen] if chosen is not None else self.models()
         out: dict[str, Node] = {}
         for model in models:
-            for name, info in model.model_fields.items():
-                out.setdefault(name, node_for(info.annotation))
+            for name, node in _fields_of(model).items():
+                out.setdefault(name, node)
         return out
 
     def type_tags(self) -> tuple[str, ...]:
@@ -61,6 +62,13 @@ class Node:
         if self.kind == "model":
             return _literal_values(self.model, "type")
         return ()
+
+
+@lru_cache(maxsize=None)
+def _fields_of(model: type[BaseModel]) -> dict[str, Node]:
+    """A model's keys -> schema node (the schema does not change while the program runs:
+    worked out once per model, not at every override; do not modify the result)."""
+    return {name: node_for(info.annotation) for name, info in model.model_fields.items()}
 
 
 def _literal_values(model: type[BaseModel], name: str) -> tuple[str, ...]:
