@@ -50,6 +50,7 @@ import shutil
 import time as _time
 from dataclasses import dataclass, field
 from datetime import datetime, timezone
+from functools import lru_cache
 from pathlib import Path
 
 import deflate
@@ -193,13 +194,19 @@ def write_text_attributes(obj, values: dict[str, str]) -> None:
     attrs[...] costs about 0.1 ms an attribute, and a run's layout has some 120 of
     them. For a new object only (an existing attribute of that name is not replaced);
     tests/output/test_write_chunks.py checks the types against h5py's."""
-    vlen = h5py.string_dtype("utf-8")
-    file_type = h5py.h5t.py_create(vlen, logical=True)
-    memory_type = h5py.h5t.py_create(vlen)
-    scalar = h5py.h5s.create(h5py.h5s.SCALAR)
+    vlen, file_type, memory_type, scalar = _text_attribute_types()
     for name, text in values.items():
         attribute = h5py.h5a.create(obj.id, name.encode(), file_type, scalar)
         attribute.write(np.array(text, dtype=vlen), mtype=memory_type)
+
+
+@lru_cache(maxsize=1)
+def _text_attribute_types():
+    """(numpy dtype, file type, memory type, scalar dataspace) of a text attribute: HDF5
+    objects of no file, made once."""
+    vlen = h5py.string_dtype("utf-8")
+    return (vlen, h5py.h5t.py_create(vlen, logical=True), h5py.h5t.py_create(vlen),
+            h5py.h5s.create(h5py.h5s.SCALAR))
 
 
 @dataclass
