@@ -66,6 +66,7 @@ class UnitMemo:
         self.path = self.folder / f"{self.fingerprint}.json"
         self._values: dict[str, float] | None = None  # read on first use
         self._new: dict[str, float] = {}
+        self._saved_at_exit = False  # save() registered with atexit
 
     @staticmethod
     def _key(kind: str, text: str) -> str:
@@ -93,8 +94,9 @@ class UnitMemo:
             self._values = self._read()
         key = self._key(kind, text)
         self._values[key] = value
-        if not self._new:
+        if not self._saved_at_exit:
             atexit.register(self.save)
+            self._saved_at_exit = True
         self._new[key] = value
 
     def save(self) -> None:
