@@ -161,24 +161,63 @@ N_WORK = 17
 HELD_DAMPING = 1.0e3
 
 
+@kernel(inline=True)
+def forward_row(lo, di, up, rhs, i):
+    """Row i > 0 of the Thomas forward sweep, in place:
+    c'_i = up_i / (di_i - lo_i c'_{i-1}) ; d'_i = (rhs_i - lo_i d'_{i-1}) / (same)."""
+    den = di[i] - lo[i] * up[i - 1]
+    up[i] = up[i] / den
+    rhs[i] = (rhs[i] - lo[i] * rhs[i - 1]) / den
+
+
+@kernel(inline=True)
+def first_row(di, up, rhs):
+    """Row 0 of the forward sweep: c'_0 = up_0 / di_0 ; d'_0 = rhs_0 / di_0."""
+    up[0] = up[0] / di[0]
+    rhs[0] = rhs[0] / di[0]
+
+
 @kernel
 def thomas(lo, di, up, rhs, sol, m):
     """Solve the tridiagonal system lo_i s_{i-1} + di_i s_i + up_i s_{i+1} = rhs_i,
     i = 0..m-1, into sol (Thomas algorithm, O(m); up and rhs are overwritten). The
     rows here are diagonally dominant (m/h + sum of conductances > |lo| + |up|), so no
     pivoting is needed."""
-    # c'_0 = up_0 / di_0 ; d'_0 = rhs_0 / di_0
-    up[0] = up[0] / di[0]
-    rhs[0] = rhs[0] / di[0]
+    first_row(di, up, rhs)
     for i in range(1, m):
-        # c'_i = up_i / (di_i - lo_i c'_{i-1}) ; d'_i = (rhs_i - lo_i d'_{i-1}) / (same)
-        den = di[i] - lo[i] * up[i - 1]
-        up[i] = up[i] / den
-        rhs[i] = (rhs[i] - lo[i] * rhs[i - 1]) / den
+        forward_row(lo, di, up, rhs, i)
     sol[m - 1] = rhs[m - 1]
     for i in range(m - 2, -1, -1):
         # s_i = d'_i - c'_i s_{i+1}
         sol[i] = rhs[i] - up[i] * sol[i + 1]
+
+
+@kernel
+def thomas_pair(lo, di, up, rhs, sol, m, tlo, tdi, tup, trhs, tsol, mt):
+    """`thomas` on two independent systems (sizes m and mt) in the same loops, row by
+    row, so that the processor overlaps their dependency chains (each forward row waits
+    for a division of the row before): each system's arithmetic is exactly `thomas`'s,
+    the time of a step's two solves about that of one."""
+    first_row(di, up, rhs)
+    first_row(tdi, tup, trhs)
+    common = min(m, mt)
+    for i in range(1, common):
+        forward_row(lo, di, up, rhs, i)
+        forward_row(tlo, tdi, tup, trhs, i)
+    for i in range(common, m):
+        forward_row(lo, di, up, rhs, i)
+    for i in range(common, mt):
+        forward_row(tlo, tdi, tup, trhs, i)
+    # back substitution, s_i = d'_i - c'_i s_{i+1}: the rows beyond the common ones first
+    sol[m - 1] = rhs[m - 1]
+    tsol[mt - 1] = trhs[mt - 1]
+    for i in range(m - 2, common - 2, -1):
+        sol[i] = rhs[i] - up[i] * sol[i + 1]
+    for i in range(mt - 2, common - 2, -1):
+        tsol[i] = trhs[i] - tup[i] * tsol[i + 1]
+    for i in range(common - 2, -1, -1):
+        sol[i] = rhs[i] - up[i] * sol[i + 1]
+        tsol[i] = trhs[i] - tup[i] * tsol[i + 1]
 
 
 @kernel(inline=True)
@@ -424,8 +463,8 @@ def implicit_step(y, fs, NP, SP, E, t, h, f, tau, v_old, w_old, aux, wk):
         tdi[n] = j_r / h + c_m + slope_r
         tup[n] = 0.0
         trhs[n] = j_r * w_bit / h + te[n] - tob + slope_r * w_bit
-    thomas(lo, di, up, rhs, sol, n + 1)
-    thomas(tlo, tdi, tup, trhs, tsol, n_t)
+    # the axial and the torsional system, solved together (thomas_pair)
+    thomas_pair(lo, di, up, rhs, sol, n + 1, tlo, tdi, tup, trhs, tsol, n_t)
     v_hook_new = sol[0]
 
     # ---- corrector: each node's element over the step, neighbours at their predicted

@@ -22,7 +22,7 @@ import pytest
 
 from drillsim import layout as L
 from drillsim.config.loader import load_plan
-from drillsim.kernels.implicit_step import thomas
+from drillsim.kernels.implicit_step import thomas, thomas_pair
 from drillsim.modes import chain_frequencies, torsional_frequencies
 from drillsim.params import RPM
 from drillsim.simulation import make_solver, prepare, run
@@ -72,6 +72,31 @@ def test_thomas_solves_a_diagonally_dominant_tridiagonal_system():
     thomas(lo.copy(), di.copy(), up.copy(), rhs.copy(), sol, m)
     # Thomas on a diagonally dominant system is backward stable: round-off only
     np.testing.assert_allclose(sol, expected, rtol=1e-12, atol=1e-14)
+
+
+def _dominant_system(rng, m):
+    lo = -rng.uniform(0.1, 1.0, m)
+    up = -rng.uniform(0.1, 1.0, m)
+    lo[0] = 0.0
+    up[-1] = 0.0
+    di = np.abs(lo) + np.abs(up) + rng.uniform(0.01, 2.0, m)
+    return lo, di, up, rng.normal(size=m)
+
+
+@pytest.mark.parametrize("m, mt", [(58, 57), (58, 58), (3, 5), (2, 1), (1, 1)])
+def test_thomas_pair_gives_each_system_exactly_what_thomas_gives(m, mt):
+    # the step solves the axial system (n + 1 rows) and the torsional one (n, or n + 1
+    # with a mud motor) together; that must be a reordering only, equal to the last bit
+    rng = np.random.default_rng(m * 100 + mt)
+    axial, torsional = _dominant_system(rng, m), _dominant_system(rng, mt)
+    expected = []
+    for system, size in ((axial, m), (torsional, mt)):
+        sol = np.zeros(size)
+        thomas(*(a.copy() for a in system), sol, size)
+        expected.append(sol)
+    sol, tsol = np.zeros(m), np.zeros(mt)
+    thomas_pair(*(a.copy() for a in axial), sol, m, *(a.copy() for a in torsional), tsol, mt)
+    assert np.array_equal(sol, expected[0]) and np.array_equal(tsol, expected[1])
 
 
 def test_default_step_is_the_accuracy_step_not_the_stability_limit():
