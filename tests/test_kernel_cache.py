@@ -15,6 +15,7 @@ new result.
 from __future__ import annotations
 
 import json
+import math
 import os
 import shutil
 import subprocess
@@ -129,3 +130,56 @@ print(json.dumps({"cache_dir": numba.config.CACHE_DIR, "functions": found}))
             assert path.startswith(data["cache_dir"]), (name, function, path)
             jitted += 1
     assert jitted > 20  # the simulation, torque-and-drag and broomstick kernels
+
+
+# A kernel served from the cache, then a new function compiled in the same process
+# (drillsim.kernels.jit._without_refresh): numba's load would refresh its context first,
+# importing every lowering registry (numba.typed, numba.np.linalg, ...); drillsim's load
+# leaves that to the compiler, which refreshes the context itself before it compiles.
+LOAD_THEN_COMPILE = """
+import json, math, sys
+import numpy as np
+import numba
+from drillsim.kernels import broomstick
+W = np.array([1000.0, 2000.0, 3000.0])
+inc = np.array([0.0, 0.5, 1.0])
+zero = np.zeros(3)
+out = np.empty(1)
+broomstick.trip_tops(W, inc, zero, zero, zero, np.array([0]), np.array([3]),
+                     np.array([-500.0]), 0.2, 0.3, 0.0, out)
+loaded_without_registries = "numba.typed.typeddict" not in sys.modules
+
+@numba.njit
+def fresh(n):
+    a = np.zeros(n)
+    for i in range(n):
+        a[i] = math.sqrt(i)
+    return a.sum()
+
+print(json.dumps({"top": float(out[0]),
+                  "hits": sum(broomstick.trip_tops.stats.cache_hits.values()),
+                  "misses": sum(broomstick.trip_tops.stats.cache_misses.values()),
+                  "loaded_without_registries": loaded_without_registries,
+                  "fresh": fresh(5)}))
+"""
+
+
+def test_a_cached_kernel_loads_without_the_registries_and_compiling_still_works(tmp_path):
+    env = {k: v for k, v in os.environ.items()
+           if k not in ("NUMBA_CACHE_DIR", "NUMBA_DISABLE_JIT")}
+    env.update(XDG_CACHE_HOME=str(tmp_path / "cache"))
+
+    def once() -> dict:
+        done = subprocess.run([sys.executable, "-c", LOAD_THEN_COMPILE], env=env, cwd=ROOT,
+                              capture_output=True, text=True, timeout=600, check=False)
+        assert done.returncode == 0, done.stderr
+        return json.loads(done.stdout.strip().splitlines()[-1])
+
+    first = once()  # an empty cache: trip_tops compiled (the compiler refreshes)
+    assert first["misses"] >= 1 and first["hits"] == 0
+    again = once()
+    assert again["hits"] >= 1 and again["misses"] == 0, again
+    assert again["loaded_without_registries"], "the cache load refreshed numba's context"
+    assert again["top"] == first["top"] == pytest.approx(-500.0 + W_COS, rel=1e-12)
+    # the new function compiled after the refresh-free load: 0 + 1 + sqrt 2 + sqrt 3 + 2
+    assert again["fresh"] == pytest.approx(3.0 + math.sqrt(2.0) + math.sqrt(3.0), rel=1e-15)

@@ -35,6 +35,35 @@ class KernelCacheWarning(UserWarning):
 _DAMAGE_REPORTED: list[str] = []  # the first damaged kernel of this process
 
 
+def _without_refresh(cache):
+    """numba's cache load without its context refresh, or None where this numba has not
+    the pieces (then its own load_overload is used).
+
+    numba's `load_overload` first refreshes the target context: it imports and installs
+    every lowering registry (linalg, random, typed containers, jitclass, ...), about
+    0.17 s of every command's start, which only a compilation needs; numba's compiler
+    refreshes the context itself before it compiles (compiler.compile_extra), so a cache
+    miss still finds the registries. Loading machine code needs the runtime (NRT) the
+    code calls into, which is initialised here as the refresh would."""
+    guard = getattr(cache, "_guard_against_spurious_io_errors", None)
+    load = getattr(cache, "_load_overload", None)
+    try:
+        from numba.core.runtime import rtsys
+    except ImportError:
+        return None
+    if guard is None or load is None or not hasattr(rtsys, "initialize"):
+        return None
+
+    def load_overload(sig, target_context):
+        # the runtime the loaded code links against (CPUContext.load_additional_registries)
+        rtsys.initialize(target_context)
+        with guard():
+            return load(sig, target_context)
+        return None  # the guard swallowed a spurious I/O error: compile
+
+    return load_overload
+
+
 def _guard_cache(dispatcher):
     """Make a damaged cache entry of `dispatcher` (a truncated or overwritten .nbi/.nbc
     file: pickle, EOF or decoding errors) a warning and a recompile, never an error of
@@ -45,10 +74,11 @@ def _guard_cache(dispatcher):
     original = getattr(cache, "load_overload", None)
     if original is None:
         return dispatcher
+    load = _without_refresh(cache) or original
 
     def load_overload(sig, target_context):
         try:
-            return original(sig, target_context)
+            return load(sig, target_context)
         except Exception as exc:  # noqa: BLE001 - any damage means: rebuild
             if not _DAMAGE_REPORTED:  # once per process: one damaged folder, one word
                 _DAMAGE_REPORTED.append(dispatcher.__name__)
