@@ -134,8 +134,9 @@ def validate(plan: PlanLike, overrides: Sequence[str] | None = None) -> dict:
         "natural_frequencies_torsional": torsional,
         "stable_time_step": limit.stable_time_step,
         "default_time_step": limit.default_dt,
-        **_step_of_run(plan, model, limit),
+        **(step := _step_of_run(plan, model, limit)),
         **_step_setter(loaded, bundle, limit),
+        "implicit_time_step": _implicit_alternative(plan, model, step),
         "buckling": buckling,
         **resolved_variants(plan),
         "warnings": absurd,  # physically absurd but valid inputs (drillsim.plausibility)
@@ -171,6 +172,27 @@ def _step_setter(loaded, bundle, limit) -> dict:
         if lumped is not None and lumped <= limit.stable_time_step * 1.01:
             lumped = None  # lumping would not lengthen the step
     return {"step_set_by": setter, "lumped_stable_time_step": lumped}
+
+
+# an implicit step costs about twice a fixed one per node (docs/verification/implicit.md:
+# 78-88 against ~40 ns per node-step): the implicit method pays from a step ratio of 2,
+# and validate suggests it where its step is at least IMPLICIT_HINT_RATIO times longer
+IMPLICIT_HINT_RATIO = 4.0
+
+
+def _implicit_alternative(plan, model, step: dict) -> float | None:
+    """The step method implicit would take (s) where it is at least IMPLICIT_HINT_RATIO
+    times the fixed method's default run step (a fine mesh), else None: also for method
+    implicit or lsoda, or a requested dt."""
+    from drillsim.stability import implicit_step_of_run
+
+    integ = plan.simulation.integrator
+    dt = step.get("run_time_step")
+    if integ.method != "fixed" or integ.dt is not None or not dt:
+        return None
+    chosen = implicit_step_of_run(None, model, plan.simulation.output.interval,
+                                  model.agitator_frequency)["run_time_step"]
+    return chosen if chosen >= IMPLICIT_HINT_RATIO * dt else None
 
 
 def _step_of_run(plan, model, limit) -> dict:

@@ -50,6 +50,7 @@ def format_validation(data: dict) -> str:
         f"(default dt {data['default_time_step'] * 1e3:.3f} ms)",
         *step_lines(data),
         *lumping_hint(data),
+        *implicit_hint(data),
     ]
     if "buckling" in data:
         lines += ["  " + line for line in
@@ -99,6 +100,19 @@ def lumping_hint(data: dict) -> list[str]:
             f"                      simulation.lump_short_components: true gives "
             f"{lumped * 1e3:.3f} ms",
             "                      (accuracy: docs/verification/lumping.md)"]
+
+
+def implicit_hint(data: dict) -> list[str]:
+    """A hint for a fine mesh: method implicit would take a step several times longer
+    (api.validate's implicit_time_step; its step costs about twice a fixed one)."""
+    implicit, dt = data.get("implicit_time_step"), data.get("run_time_step")
+    if not implicit or not dt:
+        return []
+    return [f"  hint                simulation.integrator.method: implicit takes "
+            f"{implicit * 1e3:.3f} ms",
+            f"                      steps here, {implicit / dt:.1f}x the fixed step; each costs "
+            "about",
+            "                      twice a fixed one (docs/verification/implicit.md)"]
 
 
 def register(app: typer.Typer) -> None:

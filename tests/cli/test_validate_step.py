@@ -99,3 +99,30 @@ def test_a_short_component_that_sets_the_step_gets_the_lumping_hint():
 def test_no_hint_where_the_segments_set_the_step():
     data = json.loads(invoke_cli(["validate", CONFIGS / "vertical_well.yaml", "--json"]).stdout)
     assert data["lumped_stable_time_step"] is None
+
+
+def test_a_fine_mesh_gets_the_implicit_hint_with_the_step_implicit_takes():
+    """At 2.87 m (1001 nodes) the fixed step is 0.217 ms, the implicit one 1.667 ms
+    (the agitator's 40 steps per period): validate suggests method implicit, with the
+    step a run with it then has."""
+    fine = ("--set", "simulation.segment_length=2.87")
+    data = validate_json(*fine)
+    implicit = data["implicit_time_step"]
+    assert implicit == pytest.approx(0.01 / 6, rel=1e-12)
+    assert implicit >= 4 * data["run_time_step"]
+    text = invoke_cli(["validate", HORIZONTAL, *fine]).stdout
+    assert f"simulation.integrator.method: implicit takes {implicit * 1e3:.3f} ms" in text
+    assert f"{implicit / data['run_time_step']:.1f}x the fixed step" in text
+    assert max(len(line) for line in text.splitlines()) <= 80
+    other = validate_json(*fine, "--set", "simulation.integrator.method=implicit")
+    assert other["run_time_step"] == implicit and other["implicit_time_step"] is None
+
+
+@pytest.mark.parametrize("extra", [
+    (),  # 30 m: the implicit step is 2.2x the fixed one, not worth its cost
+    ("--set", "simulation.segment_length=2.87", "--set", "simulation.integrator.dt=1e-4"),
+])
+def test_no_implicit_hint_for_a_coarse_mesh_or_a_requested_step(extra):
+    data = validate_json(*extra)
+    assert data["implicit_time_step"] is None
+    assert "method: implicit" not in invoke_cli(["validate", HORIZONTAL, *extra]).stdout
