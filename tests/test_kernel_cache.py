@@ -28,7 +28,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 # T_top of a rotating string (no friction term): T_bit + sum W cos(a) over the segments,
 # by kernels.broomstick.trip_tops, which inlines kernels.torque_drag.segment_step
-SCRIPT = """
+TRIP_TOPS = """
 import json, math, sys
 import numpy as np
 import numba
@@ -40,6 +40,8 @@ zero = np.zeros(3)
 out = np.empty(1)
 broomstick.trip_tops(W, inc, zero, zero, zero, np.array([0]), np.array([3]),
                      np.array([-500.0]), 0.2, 0.3, 0.0, out)
+"""
+SCRIPT = TRIP_TOPS + """
 print(json.dumps({"file": drillsim.__file__, "cache_dir": numba.config.CACHE_DIR,
                   "top": float(out[0]),
                   "hits": sum(broomstick.trip_tops.stats.cache_hits.values()),
@@ -136,17 +138,7 @@ print(json.dumps({"cache_dir": numba.config.CACHE_DIR, "functions": found}))
 # (drillsim.kernels.jit._without_refresh): numba's load would refresh its context first,
 # importing every lowering registry (numba.typed, numba.np.linalg, ...); drillsim's load
 # leaves that to the compiler, which refreshes the context itself before it compiles.
-LOAD_THEN_COMPILE = """
-import json, math, sys
-import numpy as np
-import numba
-from drillsim.kernels import broomstick
-W = np.array([1000.0, 2000.0, 3000.0])
-inc = np.array([0.0, 0.5, 1.0])
-zero = np.zeros(3)
-out = np.empty(1)
-broomstick.trip_tops(W, inc, zero, zero, zero, np.array([0]), np.array([3]),
-                     np.array([-500.0]), 0.2, 0.3, 0.0, out)
+LOAD_THEN_COMPILE = TRIP_TOPS + """
 loaded_without_registries = "numba.typed.typeddict" not in sys.modules
 
 @numba.njit
