@@ -1,5 +1,6 @@
 """The golden-output cases: short runs of every shipped plan and of the options that
-select a different code path (modes, top-drive controls, bit models, coupling, LSODA).
+select a different code path (modes, top-drive controls, bit models, coupling, friction
+laws, the implicit scheme, LSODA).
 
 `scripts/make_golden.py` writes `tests/golden/<name>.h5` from them; `test_golden.py`
 re-runs each and requires every dataset to be identical to the last bit. A refactor
@@ -41,6 +42,17 @@ CASES: dict[str, tuple[str, list[str], float]] = {
     "hw_tension_above": (HW, ["simulation.normal_force_tension=above"], DURATION),
     "hw_detournay": (HW, ["bit_rock.model=detournay", "operation.mode=drilling"], DURATION),
     "hw_spring": (HW, ["bit_rock.model=spring", "operation.mode=drilling"], DURATION),
+    # the low-speed laws on the open hole (friction_laws; wall_contact.wall_friction_step)
+    "hw_stribeck": (HW, ["operation.mode=drilling", "wellbore.1.friction.law=stribeck",
+                         "wellbore.1.friction.stribeck_speed=0.05"], DURATION),
+    "hw_threshold": (HW, ["operation.mode=sliding", "wellbore.1.friction.law=threshold"],
+                     DURATION),
+    # the implicit scheme (kernels/implicit_step.py)
+    "hw_implicit": (HW, ["simulation.integrator.method=implicit", "operation.mode=drilling"],
+                    DURATION),
+    "rotary_implicit_independent": ("horizontal_well_rotary.yaml", [
+        "simulation.integrator.method=implicit", "simulation.friction_coupling=independent",
+        "wellbore.1.friction.law=threshold"], DURATION),
     "rotary_rotating": ("horizontal_well_rotary.yaml", [], DURATION),
     "rotary_drilling": ("horizontal_well_rotary.yaml", ["operation.mode=drilling"], DURATION),
     "vertical": ("vertical_well.yaml", [], DURATION),
