@@ -64,9 +64,12 @@ from drillsim.kernels.enums import (
     COUPLING_RESULTANT,
     MOTOR_NONE,
 )
-from drillsim.kernels.friction import STICK
+from drillsim.kernels.friction import STICK, contact_2d, contact_independent
 from drillsim.kernels.friction_laws import (
+    FRICTION_LAW_ELEMENT,
     FRICTION_LAW_THRESHOLD,
+    threshold_2d,
+    threshold_independent,
 )
 from drillsim.kernels.jit import kernel
 from drillsim.kernels.sampling import mechanical_energy, record, sample_springs
@@ -78,7 +81,6 @@ from drillsim.kernels.step import (
 )
 from drillsim.kernels.wall_contact import (
     sliding_coefficients,
-    wall_friction_step,
     wall_normal_force,
     wall_parameters,
 )
@@ -499,11 +501,32 @@ def implicit_step(y, fs, NP, SP, E, t, h, f, tau, v_old, w_old, aux, wk):
         m_t = NP[NP_J, i] / (rc * rc)
         cxa = A + cx_ax
         cxt = (At + cx_t) / (rc * rc)
-        ua, ut, fa, ft = wall_friction_step(resultant, NP[NP_LAW, i], vi, rc * wi, p_ax,
-                                            p_t / rc, m, m_t, h, N, NP[NP_MUS, i],
-                                            NP[NP_MUK, i], NP[NP_LAW_SPEED, i],
-                                            NP[NP_LAW_EXP, i], delta0, zeta, v_b, kx_ax, cxa,
-                                            0.0, cxt, fs, i)
+        law = NP[NP_LAW, i]
+        if law == FRICTION_LAW_THRESHOLD:
+            if resultant:
+                ua, ut, fa, ft = threshold_2d(vi, rc * wi, p_ax, p_t / rc, m, m_t, h, N,
+                                              NP[NP_MUS, i], NP[NP_MUK, i],
+                                              NP[NP_LAW_SPEED, i], kx_ax, cxa, 0.0, cxt, fs, i)
+            else:
+                ua, ut, fa, ft = threshold_independent(vi, rc * wi, p_ax, p_t / rc, m, m_t,
+                                                       h, N, NP[NP_MUS, i], NP[NP_MUK, i],
+                                                       NP[NP_LAW_SPEED, i], kx_ax, cxa,
+                                                       0.0, cxt, fs, i)
+        else:
+            mu_ax, mu_tan = sliding_coefficients(resultant, law, vi, rc * wi, NP[NP_MUS, i],
+                                                 NP[NP_MUK, i], NP[NP_LAW_SPEED, i],
+                                                 NP[NP_LAW_EXP, i])
+            if resultant:
+                ua, ut, fa, ft = contact_2d(vi, rc * wi, p_ax, p_t / rc, m, m_t, h, N,
+                                            NP[NP_MUS, i], mu_ax, delta0, zeta, v_b, kx_ax,
+                                            cxa, 0.0, cxt, fs, i)
+            else:
+                ua, ut, fa, ft = contact_independent(vi, rc * wi, p_ax, p_t / rc, m, m_t, h,
+                                                     N, NP[NP_MUS, i], mu_ax, mu_tan, delta0,
+                                                     zeta, v_b, kx_ax, cxa, 0.0, cxt, fs, i)
+        if law != FRICTION_LAW_ELEMENT:
+            fs[i, F_AX] = fa
+            fs[i, F_TAN] = ft
         wn = ut / rc
         y[n + i] = ua
         y[3 * n + i] = wn

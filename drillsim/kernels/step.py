@@ -56,15 +56,24 @@ from drillsim.kernels.enums import (
     MOTOR_NONE,
     TD_PRESCRIBED,
 )
+from drillsim.kernels.friction import contact_2d, contact_independent
+from drillsim.kernels.friction_laws import (
+    FRICTION_LAW_ELEMENT,
+    FRICTION_LAW_THRESHOLD,
+    threshold_2d,
+    threshold_independent,
+)
 from drillsim.kernels.jit import kernel
 from drillsim.kernels.sampling import mechanical_energy, record, sample_springs
 from drillsim.kernels.top_drive import soft_torque_cut
 from drillsim.kernels.wall_contact import (
-    wall_friction_step,
+    sliding_coefficients,
     wall_normal_force,
     wall_parameters,
 )
 from drillsim.layout import (
+    F_AX,
+    F_TAN,
     A_AG,
     A_ROP,
     E_AGITATOR,
@@ -333,11 +342,37 @@ def step(y, fs, NP, SP, E, t, h, f, tau, v_old, w_old, aux):
         # the tangential direction, m_tan = J / r_c^2 (the one friction call of the step)
         m = NP[NP_M, i]
         m_t = NP[NP_J, i] / (rc * rc)
-        ua, ut, fa, ft = wall_friction_step(resultant, NP[NP_LAW, i], vi, rc * wi, p_ax,
-                                            p_t / rc, m, m_t, h, N, NP[NP_MUS, i],
-                                            NP[NP_MUK, i], NP[NP_LAW_SPEED, i],
-                                            NP[NP_LAW_EXP, i], delta0, zeta, v_b, kx_ax,
+        law = NP[NP_LAW, i]
+        if law == FRICTION_LAW_THRESHOLD:
+            # the threshold law (friction_laws): no asperity, held or sliding
+            if resultant:
+                ua, ut, fa, ft = threshold_2d(vi, rc * wi, p_ax, p_t / rc, m, m_t, h, N,
+                                              NP[NP_MUS, i], NP[NP_MUK, i],
+                                              NP[NP_LAW_SPEED, i], kx_ax, cx_ax, 0.0,
+                                              cx_t / (rc * rc), fs, i)
+            else:
+                ua, ut, fa, ft = threshold_independent(vi, rc * wi, p_ax, p_t / rc, m, m_t,
+                                                       h, N, NP[NP_MUS, i], NP[NP_MUK, i],
+                                                       NP[NP_LAW_SPEED, i], kx_ax, cx_ax,
+                                                       0.0, cx_t / (rc * rc), fs, i)
+        else:
+            # the element, sliding at mu_k or on the Stribeck curve (friction_laws)
+            mu_ax, mu_tan = sliding_coefficients(resultant, law, vi, rc * wi, NP[NP_MUS, i],
+                                                 NP[NP_MUK, i], NP[NP_LAW_SPEED, i],
+                                                 NP[NP_LAW_EXP, i])
+            if resultant:
+                ua, ut, fa, ft = contact_2d(vi, rc * wi, p_ax, p_t / rc, m, m_t, h, N,
+                                            NP[NP_MUS, i], mu_ax, delta0, zeta, v_b, kx_ax,
                                             cx_ax, 0.0, cx_t / (rc * rc), fs, i)
+            else:
+                ua, ut, fa, ft = contact_independent(vi, rc * wi, p_ax, p_t / rc, m, m_t, h,
+                                                     N, NP[NP_MUS, i], mu_ax, mu_tan, delta0,
+                                                     zeta, v_b, kx_ax, cx_ax, 0.0,
+                                                     cx_t / (rc * rc), fs, i)
+        if law != FRICTION_LAW_ELEMENT:
+            # the laws' output channels read the force of the step
+            fs[i, F_AX] = fa
+            fs[i, F_TAN] = ft
         wn = ut / rc
         y[n + i] = ua
         y[3 * n + i] = wn

@@ -42,7 +42,7 @@ CASES: dict[str, tuple[str, list[str], float]] = {
     "hw_tension_above": (HW, ["simulation.normal_force_tension=above"], DURATION),
     "hw_detournay": (HW, ["bit_rock.model=detournay", "operation.mode=drilling"], DURATION),
     "hw_spring": (HW, ["bit_rock.model=spring", "operation.mode=drilling"], DURATION),
-    # the low-speed laws on the open hole (friction_laws; wall_contact.wall_friction_step)
+    # the low-speed laws on the open hole (friction_laws; the law dispatch of each step)
     "hw_stribeck": (HW, ["operation.mode=drilling", "wellbore.1.friction.law=stribeck",
                          "wellbore.1.friction.stribeck_speed=0.05"], DURATION),
     "hw_threshold": (HW, ["operation.mode=sliding", "wellbore.1.friction.law=threshold"],
