@@ -11,11 +11,12 @@ the node loop (where the integrators always read them). Per node:
   `simulation.buckling: helical_contact` (SP_BUCKLING) it adds Mitchell's helical
   contact force (`kernels.buckling.helical_contact_force`, NP_FHEL, NP_KHEL).
   `wall_buckled_state` gives the string/buckling code of the output.
-* the friction of the fixed step is called at one place in `step.step`: the element of
-  `drillsim.kernels.friction` (`contact_2d` / `contact_independent` by SP_COUPLING) with
-  the sliding coefficient of `law_friction` for a node whose law NP_LAW is not the
-  element: the Stribeck sliding coefficient (`sliding_coefficients`) or the threshold
-  law of `drillsim.kernels.friction_laws`; `wall_friction_smooth` is the tanh law of the LSODA path, scaled to
+* the friction of the fixed step is called at one place in `step.step` (and in the
+  implicit step's corrector): the element of `drillsim.kernels.friction` (`contact_2d` /
+  `contact_independent` by SP_COUPLING) sliding at mu_k, or for a node whose law NP_LAW
+  is not the element, at the Stribeck sliding coefficient (`sliding_coefficients`), or
+  the threshold law of `drillsim.kernels.friction_laws` (written out in each step: an
+  inline piece shared by both gave the same results but slowed both kernels by 5-10 %); `wall_friction_smooth` is the tanh law of the LSODA path, scaled to
   each law's level; `wall_friction_output` the friction force and stuck flag a
   contact's state carries, for the output channels.
 
@@ -31,18 +32,13 @@ from drillsim.kernels.buckling import helical_contact_force
 from drillsim.kernels.enums import BUCKLING_NONE, COUPLING_RESULTANT, NF_TENSION_ABOVE
 from drillsim.kernels.friction import (
     STICK,
-    contact_2d,
-    contact_independent,
     smooth_friction_direction,
 )
 from drillsim.kernels.friction_laws import (
     FRICTION_LAW_ELEMENT,
     FRICTION_LAW_STRIBECK,
-    FRICTION_LAW_THRESHOLD,
     stribeck_coefficient,
-    threshold_2d,
     threshold_coefficient_smooth,
-    threshold_independent,
 )
 from drillsim.kernels.jit import kernel
 from drillsim.kernels.normal_force import soft_string_normal_force
@@ -123,34 +119,6 @@ def sliding_coefficients(resultant, law, u_ax, u_tan, mu_s, mu_k, v_s, delta):
         return mu, mu
     return (stribeck_coefficient(abs(u_ax), mu_s, mu_k, v_s, delta),
             stribeck_coefficient(abs(u_tan), mu_s, mu_k, v_s, delta))
-
-
-@kernel
-def law_friction(resultant, law, u_ax, u_tan, P_ax, P_tan, m_ax, m_tan, h, N, mu_s, mu_k,
-                 v_law, delta, delta0, zeta, v_b, kx_ax, cx_ax, kx_tan, cx_tan, fs, j):
-    """Contact j over one step with a low-speed law (`friction_laws`): the threshold law,
-    or the element sliding on the Stribeck curve (`sliding_coefficients`). Arguments as
-    `friction.contact_2d`, plus the law's code, speed v_law (m/s) and exponent delta.
-    The force of the step is kept in fs (F_AX, F_TAN) for the output channels. A called
-    kernel: its array argument costs only at the nodes that use a law."""
-    if law == FRICTION_LAW_THRESHOLD:
-        if resultant:
-            return threshold_2d(u_ax, u_tan, P_ax, P_tan, m_ax, m_tan, h, N, mu_s, mu_k,
-                                v_law, kx_ax, cx_ax, kx_tan, cx_tan, fs, j)
-        return threshold_independent(u_ax, u_tan, P_ax, P_tan, m_ax, m_tan, h, N, mu_s,
-                                     mu_k, v_law, kx_ax, cx_ax, kx_tan, cx_tan, fs, j)
-    mu_ax, mu_tan = sliding_coefficients(resultant, law, u_ax, u_tan, mu_s, mu_k, v_law,
-                                         delta)
-    if resultant:
-        ua, ut, fa, ft = contact_2d(u_ax, u_tan, P_ax, P_tan, m_ax, m_tan, h, N, mu_s, mu_ax,
-                                    delta0, zeta, v_b, kx_ax, cx_ax, kx_tan, cx_tan, fs, j)
-    else:
-        ua, ut, fa, ft = contact_independent(u_ax, u_tan, P_ax, P_tan, m_ax, m_tan, h, N,
-                                             mu_s, mu_ax, mu_tan, delta0, zeta, v_b, kx_ax,
-                                             cx_ax, kx_tan, cx_tan, fs, j)
-    fs[j, F_AX] = fa
-    fs[j, F_TAN] = ft
-    return ua, ut, fa, ft
 
 
 @kernel(inline=True)
