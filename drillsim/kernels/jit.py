@@ -26,6 +26,12 @@ import warnings
 from numba import njit
 
 FASTMATH = {"nsz", "arcp", "contract", "afn", "reassoc"}
+# IEEE division: x / 0 gives inf or nan, which the run loop detects as a non-finite state
+# (the file kept, marked incomplete), instead of numba's default (Python's model) test
+# of every divisor for zero, which raised ZeroDivisionError. Without those branches LLVM
+# may also take a division by a common divisor as a multiplication by its reciprocal
+# (arcp): the fixed-step kernel 10 % faster, the implicit one 15 % (CHANGELOG).
+ERROR_MODEL = "numpy"
 
 
 class KernelCacheWarning(UserWarning):
@@ -105,7 +111,7 @@ def kernel(fn=None, *, inline: bool = False, nogil: bool = False):
     SIGINT/SIGTERM and raise the loop's stop flag (drillsim.solvers.fixed)."""
     if fn is None:
         return lambda f: kernel(f, inline=inline, nogil=nogil)
-    return _guard_cache(njit(cache=True, fastmath=FASTMATH,
+    return _guard_cache(njit(cache=True, fastmath=FASTMATH, error_model=ERROR_MODEL,
                              inline="always" if inline else "never", nogil=nogil)(fn))
 
 
