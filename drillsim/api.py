@@ -175,7 +175,7 @@ def _step_setter(loaded, bundle, limit) -> dict:
 
 
 # an implicit step costs about twice a fixed one per node (docs/verification/implicit.md:
-# 78-88 against ~40 ns per node-step): the implicit method pays from a step ratio of 2,
+# 64-88 against 30-40 ns per node-step): the implicit method pays from a step ratio of 2,
 # and validate suggests it where its step is at least IMPLICIT_HINT_RATIO times longer
 IMPLICIT_HINT_RATIO = 4.0
 

@@ -29,8 +29,8 @@ FASTMATH = {"nsz", "arcp", "contract", "afn", "reassoc"}
 # IEEE division: x / 0 gives inf or nan, which the run loop detects as a non-finite state
 # (the file kept, marked incomplete), instead of numba's default (Python's model) test
 # of every divisor for zero, which raised ZeroDivisionError. Without those branches LLVM
-# may also take a division by a common divisor as a multiplication by its reciprocal
-# (arcp): the fixed-step kernel 10 % faster, the implicit one 15 % (CHANGELOG).
+# schedules the arithmetic more freely: the implicit kernel 15-20 % faster, the fixed
+# one 0-10 % (within the host's noise); results move by rounding only (CHANGELOG).
 ERROR_MODEL = "numpy"
 
 

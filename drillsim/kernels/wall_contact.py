@@ -16,9 +16,10 @@ the node loop (where the integrators always read them). Per node:
   `contact_independent` by SP_COUPLING) sliding at mu_k, or for a node whose law NP_LAW
   is not the element, at the Stribeck sliding coefficient (`sliding_coefficients`), or
   the threshold law of `drillsim.kernels.friction_laws` (written out in each step: an
-  inline piece shared by both gave the same results but slowed both kernels by 5-10 %); `wall_friction_smooth` is the tanh law of the LSODA path, scaled to
-  each law's level; `wall_friction_output` the friction force and stuck flag a
-  contact's state carries, for the output channels.
+  inline piece shared by both gave the same results but slowed both kernels by 5-10 %);
+  `wall_friction_smooth` is the tanh law of the LSODA path, scaled to each law's level;
+  `wall_friction_output` the friction force and stuck flag a contact's state carries,
+  for the output channels.
 
 The per-node pieces take numbers, not arrays: numba splices an inline piece into the
 node loop, and an array argument would cost a reference-count update per node and
