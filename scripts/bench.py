@@ -27,7 +27,8 @@ Side by side (issue 16): `--against REV` exports the git revision REV to a tempo
 folder and runs the speed cases on it and on this tree, interleaved in one invocation
 (best of `--repeats`), with the same plan files (this tree's), each tree with its own
 numba cache, and prints the ratio this/REV: of the whole run loop (wall and CPU) and of
-the fixed-step kernel alone (the time the loop spends in run_chunk, apart from writing);
+the step kernel alone (the time the loop spends in run_chunk, apart from writing); the
+cases are the speed cases and the 1000-node implicit one (2.87 m, drilling);
 then a cached `drillsim run` of 1 s from a fresh process, each tree's in turn (median
 and minimum wall time, median CPU time, of 5 x repeats runs each).
 
@@ -71,17 +72,26 @@ t_load = time.perf_counter()
 short = load_plan(plan, overrides + ["simulation.duration=0.02"])
 simulation.run(short, Path(out), overwrite=True)
 t_compiled = time.perf_counter()
-# the time the run loop spends in the fixed-step kernel (run_chunk), apart from writing
+# the time the run loop spends in the step kernel (run_chunk of the fixed or the
+# implicit solver), apart from writing
 from drillsim.solvers import fixed as _fixed
-_plain = _fixed.FixedStepSolver.run_chunk
 _in_kernel = [0.0]
-def _timed(self, *args, **kwargs):
-    t = time.perf_counter()
-    try:
-        return _plain(self, *args, **kwargs)
-    finally:
-        _in_kernel[0] += time.perf_counter() - t
-_fixed.FixedStepSolver.run_chunk = _timed
+def _timing(plain):
+    def timed(self, *args, **kwargs):
+        t = time.perf_counter()
+        try:
+            return plain(self, *args, **kwargs)
+        finally:
+            _in_kernel[0] += time.perf_counter() - t
+    return timed
+_solvers = [_fixed.FixedStepSolver]
+try:  # a revision from before method implicit has no such solver
+    from drillsim.solvers import implicit as _implicit
+    _solvers.append(_implicit.ImplicitSolver)
+except ImportError:
+    pass
+for _cls in _solvers:
+    _cls.run_chunk = _timing(_cls.__dict__["run_chunk"])
 cpu0 = time.process_time()
 result = simulation.run(loaded, Path(out), overwrite=True)
 cpu = time.process_time() - cpu0
@@ -97,7 +107,7 @@ print(json.dumps({
     "steps_per_s": result.simulated_time / result.dt / result.wall_time,
     "node_updates_per_s": result.simulated_time / result.dt / result.wall_time * result.n_nodes,
     "ns_per_node_step": 1e9 * result.wall_time * result.dt / (result.simulated_time * result.n_nodes),
-    # the fixed-step kernel alone (0 for the implicit and LSODA solvers, not timed)
+    # the step kernel alone (fixed or implicit; 0 for LSODA, not timed)
     "kernel_ns_per_node_step": 1e9 * _in_kernel[0] * result.dt / (result.simulated_time * result.n_nodes),
     "first_call_s": t_compiled - t_load, "import_and_load_s": t_load - t0,
     "peak_memory_mb": peak,
@@ -328,6 +338,10 @@ def main() -> None:
 LUMPED = "simulation.lump_short_components=true"
 SPEED_CASES = [("30", "rotating_off_bottom"), ("30", "drilling"),
                ("10", "rotating_off_bottom"), ("10", "drilling")]
+# the side-by-side cases (--against): the speed cases, and the 1000-node implicit case
+IMPLICIT = "simulation.integrator.method=implicit"
+SIDE_CASES = [(seg, mode, ()) for seg, mode in SPEED_CASES] + [("2.87", "drilling",
+                                                                 (IMPLICIT,))]
 
 
 def export_revision(rev: str, into: Path) -> Path:
@@ -371,11 +385,15 @@ def side_by_side(rev: str, env: dict, duration: float, repeats: int, as_json: bo
             if Path(first["package"]) != Path(trees[name]).resolve():
                 raise SystemExit(f"the {name} runs imported drillsim from {first['package']}, "
                                  f"not from {trees[name]}")
+        for name in trees:  # and the implicit kernels
+            run_py(RUN_ONE, str(PLAN), "30", "0.05", out, "drilling", IMPLICIT, *extra[name],
+                   env=envs[name], cwd=trees[name])
         for _ in range(repeats):
-            for seg, mode in SPEED_CASES:
+            for seg, mode, case_overrides in SIDE_CASES:
                 for name in trees:
                     r = json.loads(run_py(RUN_ONE, str(PLAN), seg, str(duration), out, mode,
-                                          *extra[name], env=envs[name], cwd=trees[name]))
+                                          *case_overrides, *extra[name], env=envs[name],
+                                          cwd=trees[name]))
                     key = (seg, mode, name)
                     if key not in best or r["steps_per_s"] > best[key]["steps_per_s"]:
                         best[key] = dict(r, realtime_factor_cpu=max(
@@ -390,9 +408,10 @@ def side_by_side(rev: str, env: dict, duration: float, repeats: int, as_json: bo
                         r["kernel_ns_per_node_step"])
         startup = cli_run_side_by_side(trees, envs, out, repeats)
     rows = []
-    for seg, mode in SPEED_CASES:
+    for seg, mode, case_overrides in SIDE_CASES:
         this, that = best[(seg, mode, "this")], best[(seg, mode, label)]
-        rows.append({"case": f"{seg} m segments, {mode}", "nodes": this["nodes"],
+        implicit = ", implicit" if IMPLICIT in case_overrides else ""
+        rows.append({"case": f"{seg} m segments, {mode}{implicit}", "nodes": this["nodes"],
                      "this_realtime_factor": this["realtime_factor"],
                      f"{label}_realtime_factor": that["realtime_factor"],
                      "this_dt": this["dt"], f"{label}_dt": that["dt"],
@@ -415,11 +434,11 @@ def side_by_side(rev: str, env: dict, duration: float, repeats: int, as_json: bo
           f"best of {repeats}" + (f"; this tree with {' '.join(this_overrides)}"
                                   if this_overrides else "")
           + (f"; both with {' '.join(both_overrides)}" if both_overrides else ""))
-    print(f"{'case':<34}{'nodes':>6}{'RT x this':>11}{'RT x ' + label:>14}{'ratio':>8}"
+    print(f"{'case':<36}{'nodes':>6}{'RT x this':>11}{'RT x ' + label:>14}{'ratio':>8}"
           f"{'dt ms this':>12}{'dt ' + label:>12}{'ns/node-step this':>19}{label:>9}"
           f"{'CPU ratio':>11}{'kernel ns this':>16}{label:>9}{'kernel ratio':>14}")
     for row in rows:
-        print(f"{row['case']:<34}{row['nodes']:>6}{row['this_realtime_factor']:>11.0f}"
+        print(f"{row['case']:<36}{row['nodes']:>6}{row['this_realtime_factor']:>11.0f}"
               f"{row[f'{label}_realtime_factor']:>14.0f}{row['speedup']:>8.2f}"
               f"{1e3 * row['this_dt']:>12.3f}{1e3 * row[f'{label}_dt']:>12.3f}"
               f"{row['this_ns_per_node_step']:>19.1f}{row[f'{label}_ns_per_node_step']:>9.1f}"
