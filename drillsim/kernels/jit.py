@@ -30,7 +30,7 @@ FASTMATH = {"nsz", "arcp", "contract", "afn", "reassoc"}
 # (the file kept, marked incomplete), instead of numba's default (Python's model) test
 # of every divisor for zero, which raised ZeroDivisionError. Without those branches LLVM
 # schedules the arithmetic more freely: the implicit kernel 15-20 % faster, the fixed
-# one 0-10 % (within the host's noise); results move by rounding only (CHANGELOG).
+# one 0-29 % (two measurements, CHANGELOG); results move by rounding only.
 ERROR_MODEL = "numpy"
 
 
