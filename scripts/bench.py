@@ -379,13 +379,12 @@ def side_by_side(rev: str, env: dict, duration: float, repeats: int, as_json: bo
         extra = {name: list(both_overrides or []) + (list(this_overrides or [])
                                                       if name == "this" else [])
                  for name in trees}
-        for name in trees:  # compile once per tree, outside the timing
+        for name in trees:  # compile once per tree (fixed and implicit), outside the timing
             first = json.loads(run_py(RUN_ONE, str(PLAN), "30", "0.05", out, "drilling",
                                       *extra[name], env=envs[name], cwd=trees[name]))
             if Path(first["package"]) != Path(trees[name]).resolve():
                 raise SystemExit(f"the {name} runs imported drillsim from {first['package']}, "
                                  f"not from {trees[name]}")
-        for name in trees:  # and the implicit kernels
             run_py(RUN_ONE, str(PLAN), "30", "0.05", out, "drilling", IMPLICIT, *extra[name],
                    env=envs[name], cwd=trees[name])
         for _ in range(repeats):
@@ -494,7 +493,7 @@ def implicit_cases(env: dict, out: str, duration: float, repeats: int = 3) -> di
     for _ in range(repeats):
         for seg, mode, target in IMPLICIT_CASES:
             r = json.loads(run_py(RUN_ONE, str(PLAN), seg, str(duration), out, mode,
-                                  "simulation.integrator.method=implicit", env=env))
+                                  IMPLICIT, env=env))
             key = f"seg{seg}_{mode}_implicit"
             if key not in best or r["realtime_factor"] > best[key]["realtime_factor"]:
                 best[key] = dict(r, target_realtime_factor=target)
