@@ -210,7 +210,7 @@ def asperity_step_limit(model) -> float:
     normal = np.abs(NP[L.NP_W] * NP[L.NP_SIN])
     # k_a = mu_s N / delta0
     k_a = NP[L.NP_MUS] * normal / SP[L.SP_DELTA0]
-    mass = np.minimum(NP[L.NP_M], NP[L.NP_J] / NP[L.NP_RC] ** 2)
+    mass = np.minimum(NP[L.NP_M], NP[L.NP_MT])
     # omega_a = sqrt(k_a / m)
     omega = float(np.max(np.sqrt(k_a / mass))) if len(mass) else 0.0
     return IMPLICIT_ASPERITY_LIMIT / omega if omega > 0 else math.inf

@@ -95,11 +95,11 @@ from drillsim.layout import (
     NP_DINC,
     NP_KHEL,
     NP_FHEL,
-    NP_J,
     NP_LAW,
     NP_LAW_EXP,
     NP_LAW_SPEED,
     NP_M,
+    NP_MT,
     NP_MUK,
     NP_MUS,
     NP_RC,
@@ -328,6 +328,7 @@ def step(y, fs, NP, SP, E, t, h, f, tau, v_old, w_old, aux):
         kx_ax = 0.0
         cx_ax = 0.0
         cx_t = 0.0
+        cx_tan = 0.0  # cx_t in the tangential direction, cx_t / r_c^2
         rc = NP[NP_RC, i]
         if i == ib:
             if motor:
@@ -335,13 +336,14 @@ def step(y, fs, NP, SP, E, t, h, f, tau, v_old, w_old, aux):
                 p_t -= t_motor
             elif tob_slope > 0.0:
                 cx_t = tob_slope
+                cx_tan = cx_t / (rc * rc)
             if contact != 0.0:
                 kx_ax = SP[SP_KC]
                 cx_ax = SP[SP_CC]
         # the wall friction element over the step: u = r_c omega and P = torque / r_c in
         # the tangential direction, m_tan = J / r_c^2 (the one friction call of the step)
         m = NP[NP_M, i]
-        m_t = NP[NP_J, i] / (rc * rc)
+        m_t = NP[NP_MT, i]
         law = NP[NP_LAW, i]
         if law == FRICTION_LAW_THRESHOLD:
             # the threshold law (friction_laws): no asperity, held or sliding
@@ -349,12 +351,12 @@ def step(y, fs, NP, SP, E, t, h, f, tau, v_old, w_old, aux):
                 ua, ut, fa, ft = threshold_2d(vi, rc * wi, p_ax, p_t / rc, m, m_t, h, N,
                                               NP[NP_MUS, i], NP[NP_MUK, i],
                                               NP[NP_LAW_SPEED, i], kx_ax, cx_ax, 0.0,
-                                              cx_t / (rc * rc), fs, i)
+                                              cx_tan, fs, i)
             else:
                 ua, ut, fa, ft = threshold_independent(vi, rc * wi, p_ax, p_t / rc, m, m_t,
                                                        h, N, NP[NP_MUS, i], NP[NP_MUK, i],
                                                        NP[NP_LAW_SPEED, i], kx_ax, cx_ax,
-                                                       0.0, cx_t / (rc * rc), fs, i)
+                                                       0.0, cx_tan, fs, i)
         else:
             # the element, sliding at mu_k or on the Stribeck curve (friction_laws)
             mu_ax, mu_tan = sliding_coefficients(resultant, law, vi, rc * wi, NP[NP_MUS, i],
@@ -363,12 +365,12 @@ def step(y, fs, NP, SP, E, t, h, f, tau, v_old, w_old, aux):
             if resultant:
                 ua, ut, fa, ft = contact_2d(vi, rc * wi, p_ax, p_t / rc, m, m_t, h, N,
                                             NP[NP_MUS, i], mu_ax, delta0, zeta, v_b, kx_ax,
-                                            cx_ax, 0.0, cx_t / (rc * rc), fs, i)
+                                            cx_ax, 0.0, cx_tan, fs, i)
             else:
                 ua, ut, fa, ft = contact_independent(vi, rc * wi, p_ax, p_t / rc, m, m_t, h,
                                                      N, NP[NP_MUS, i], mu_ax, mu_tan, delta0,
                                                      zeta, v_b, kx_ax, cx_ax, 0.0,
-                                                     cx_t / (rc * rc), fs, i)
+                                                     cx_tan, fs, i)
         if law != FRICTION_LAW_ELEMENT:
             # the laws' output channels read the force of the step
             fs[i, F_AX] = fa

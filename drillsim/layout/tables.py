@@ -77,6 +77,7 @@ NODE_PARAMETERS = _table("Node parameters", "NP[row, i]", "N_NP", [
                        "weight_only)"),
     ("NP_DAZI", "rad", "azimuth change across the segment (0 with weight_only)"),
     ("NP_RC", "m", "contact radius"),
+    ("NP_MT", "kg", "tangential mass at the contact radius, J / r_c^2 (NP_J / NP_RC^2)"),
     ("NP_MUS", "1", "static friction coefficient"),
     ("NP_MUK", "1", "kinetic friction coefficient"),
     ("NP_CH", "N s/m", "axial hydrodynamic damping to the hole"),

@@ -26,6 +26,8 @@ def wall_contact_parameters(plan: WellPlan, bundle: SegmentBundle, NP: np.ndarra
     string/buckling code uses them); Mitchell's coefficient only with helical_contact."""
     sim = plan.simulation
     NP[L.NP_RC] = bundle.contact_radius
+    # m_tan = J / r_c^2: the node's inertia seen by the tangential friction element
+    NP[L.NP_MT] = NP[L.NP_J] / (NP[L.NP_RC] * NP[L.NP_RC])
     NP[L.NP_MUS] = bundle.mu_static
     NP[L.NP_MUK] = bundle.mu_kinetic
     law = np.asarray(bundle.friction_law, dtype=float)
