@@ -406,12 +406,18 @@ def implicit_step(y, fs, NP, SP, E, t, h, f, tau, v_old, w_old, aux, wk):
     pt = wk[W_PT]
     kc = SP[SP_KC]
     cc = SP[SP_CC]
+    # the wall normal forces in a loop of their own (as `step`: the processor overlaps
+    # the nodes' square roots without the friction branches around them)
+    normal = wk[W_N]
+    for i in range(n):
+        normal[i] = wall_normal_force(wall, f[i], f[i + 1], NP[NP_W, i], NP[NP_SIN, i],
+                                      NP[NP_DINC, i], NP[NP_DAZI, i], NP[NP_FHEL, i],
+                                      NP[NP_KHEL, i])
     for i in range(n):
         vi = v_old[i]
         wi = w_old[i]
         W = NP[NP_W, i]
-        N = wall_normal_force(wall, f[i], f[i + 1], W, NP[NP_SIN, i], NP[NP_DINC, i],
-                              NP[NP_DAZI, i], NP[NP_FHEL, i], NP[NP_KHEL, i])
+        N = normal[i]
         # explicit load: fe_{i+1} - fe_i + W cos(a) + F_ag - c_h v / 2
         pe[i] = (fe[i + 1] - fe[i] + W * NP[NP_COS, i] + NP[NP_AG, i] * f_ag
                  - 0.5 * NP[NP_CH, i] * vi)
@@ -443,7 +449,6 @@ def implicit_step(y, fs, NP, SP, E, t, h, f, tau, v_old, w_old, aux, wk):
         tlo[i] = -at[i] if i > 0 else 0.0
         tup[i] = -at[i + 1]
         trhs[i] = J * wi / h + ptor + cx_t * wi - rc * f_tan
-        wk[W_N, i] = N
     # hook: m_0 (v_0' - v_0)/h = -F_line + m_0 g + f_0, both trapezoidal:
     # F_line = k_dl (dx_l + h (v_0 + v_0')/4 - h v_blk / 2) + c_dl ((v_0 + v_0')/2 - v_blk)
     m0 = SP[SP_M_HOOK]
