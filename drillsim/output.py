@@ -454,11 +454,15 @@ class RunWriter:
         spacing = max(self.CHECKPOINT_SECONDS, self.copy_cost / self.CHECKPOINT_COST_FRACTION)
         return _time.monotonic() - self.last_write >= spacing
 
-    def _write(self, upto: int, attrs: dict | None = None) -> None:
+    def _write(self, upto: int, attrs: dict | None = None, measured=None) -> None:
         """Write the pending samples up to output sample `upto` (a block boundary, or the
-        end of the run) and `attrs` now, in this thread; keep the rest in memory."""
+        end of the run) and `attrs` now, in this thread; keep the rest in memory.
+        `measured`: None, or a callable returning more attributes, called once the
+        samples are written (the run's wall time, its writing included)."""
         try:
-            self._publish(self._take(upto, attrs))
+            job = self._take(upto, attrs)
+            job["measured"] = measured
+            self._publish(job)
         except BaseException:
             self.failed = True  # as for a write in flight (_reap)
             raise
@@ -520,7 +524,8 @@ class RunWriter:
         output_guard.rewrite_atomically appends to a copy and renames it over the file,
         so a kill at any moment leaves the file before or after this write."""
         start, upto = job["start"], job["upto"]
-        if upto <= start and job["attrs"] is None and job["state"] is None:
+        if (upto <= start and job["attrs"] is None and job["state"] is None
+                and job.get("measured") is None):
             return
         fits = self._fitting(start, upto)
         if fits < upto:  # a nearly full disk: the blocks that fit, then the error
@@ -546,7 +551,10 @@ class RunWriter:
                 from drillsim.continuation import write_state
 
                 write_state(f, **job["state"])
-            for key, value in (job["attrs"] or {}).items():
+            attrs = job["attrs"] or {}
+            if job.get("measured") is not None:
+                attrs = dict(attrs, **job["measured"]())
+            for key, value in attrs.items():
                 f.attrs[key] = value if not isinstance(value, (dict, list)) else json.dumps(value)
 
         self.identity, self.copy_cost = output_guard.rewrite_atomically(
@@ -598,18 +606,14 @@ class RunWriter:
                 + self.path.stat().st_size)
         return need, shutil.disk_usage(folder).free
 
-    def flush(self) -> None:
-        """Wait for the write in flight and write every sample still in memory (the run
-        loop's end, inside its timing: the wall time of a run includes its writing)."""
-        self._reap(wait=True)
-        self._write(self.rows)
-
-    def finish(self, complete: bool, attrs: dict) -> None:
+    def finish(self, complete: bool, attrs: dict, measured=None) -> None:
         """Wait for the write in flight, then write the samples still in memory with the
-        closing attributes in one atomic rewrite. When the disk cannot take those
-        samples (nor a copy of the file), or a write in flight failed, the attributes are
-        written in place all the same: the file ends at its last write. The error of a
-        failed write in flight is raised after that."""
+        closing attributes in one atomic rewrite; `measured` (None, or a callable
+        returning more attributes, the run's wall time) is called once the samples are
+        written, so what it measures includes their writing. When the disk cannot take
+        those samples (nor a copy of the file), or a write in flight failed, the
+        attributes are written in place all the same, with complete = false: the file
+        ends at its last write; that error is raised after."""
         closing = dict(attrs, complete=bool(complete))
         error = None
         try:
@@ -622,13 +626,16 @@ class RunWriter:
                 self._io = None
         if error is None and not self.failed:
             try:
-                self._write(self.rows, closing)
+                self._write(self.rows, closing, measured)
                 return
             except OSError as exc:
                 if exc.errno != errno.ENOSPC:
                     raise
-        elif error is not None:
+                error = exc  # the blocks that fitted are written (_publish)
+        if error is not None:
             closing.update(complete=False, error=closing.get("error") or f"I/O error: {error}")
+        if measured is not None:
+            closing.update(measured())
         with output_guard.open_own(self.path, self.identity) as f:
             for key, value in closing.items():
                 f.attrs[key] = value if not isinstance(value, (dict, list)) else json.dumps(value)

@@ -396,9 +396,6 @@ def _run(loaded, output: Path, progress, duration, stop: _StopSignals,
                 chunk_samples = int(min(max(1, rate * chunk_wall_target), 5000, 64 * m))
             if progress is not None:
                 progress(done * interval, duration)
-        # every sample on disk before the clock stops: a run's wall time includes its
-        # writing (the writer thread overlaps it with the computation meanwhile)
-        writer.flush()
     except OSError as exc:
         wall = _time.perf_counter() - wall0
         try:
@@ -407,13 +404,20 @@ def _run(loaded, output: Path, progress, duration, stop: _StopSignals,
             pass
         raise SolverError(f"writing {output} failed: {exc}") from None
     interrupted = status_error is None and stop.signum is not None and done < n_total
-    wall = _time.perf_counter() - wall0
     audit = energy_audit(last_energy, mech0)
     complete = status_error is None and not interrupted
+    walls = []
+
+    def timing() -> dict:
+        # called by the last write once every sample is written: a run's wall time
+        # includes its writing (the writer thread overlaps it with the computation
+        # meanwhile); the samples and these attributes go to the file in one rewrite
+        walls.append(_time.perf_counter() - wall0)
+        return {"wall_time_s": walls[-1],
+                "realtime_factor": (done * interval / walls[-1]) if walls[-1] > 0 else 0.0}
+
     attrs = {
-        "wall_time_s": wall,
         "simulated_time_s": done * interval,
-        "realtime_factor": (done * interval / wall) if wall > 0 else 0.0,
         "energy_audit": json.dumps(audit),
         "warnings": json.dumps(_warnings(audit, deepest[0], _penetration_limit(model))),
     }
@@ -425,9 +429,10 @@ def _run(loaded, output: Path, progress, duration, stop: _StopSignals,
         attrs["initial_state"] = str(saved.path)
         attrs["initial_time_s"] = saved.time
     try:
-        writer.finish(complete, attrs)
-    except OSError as exc:  # the folder vanished after the last chunk
+        writer.finish(complete, attrs, timing)
+    except OSError as exc:  # a full disk at the last write, or the folder vanished
         raise SolverError(f"writing {output} failed: {exc}") from None
+    wall = walls[-1] if walls else _time.perf_counter() - wall0
     if status_error is not None:
         raise status_error
     if interrupted:
