@@ -103,7 +103,8 @@ def validate(plan: PlanLike, overrides: Sequence[str] | None = None) -> dict:
     try:
         limit = step_limit(bundle, plan.rig.hook_mass, plan.rig.drill_line_stiffness,
                            plan.simulation.material_damping_ratio,
-                           plan.simulation.material_damping_length)
+                           plan.simulation.material_damping_length,
+                           plan.simulation.integrator.safety)
         axial = axial_frequencies(bundle, 5).tolist()
         torsional = torsional_frequencies(bundle, 5).tolist()
     except ValueError as exc:  # a string whose modes cannot be computed (as at `run`)

@@ -6,7 +6,7 @@ damped oscillator of frequency omega_max and damping ratio zeta, where omega_max
 highest natural frequency of the axial chain (hook on the drill line, string nodes) or
 of the torsional chain (quill held at its prescribed speed). The stiff local elements
 (asperity springs, bit contact, bit-torque slope, motor rotor) are implicit and do not
-enter. The default step is SAFETY x the limit.
+enter. The default step is `simulation.integrator.safety` (SAFETY) x the limit.
 """
 
 from __future__ import annotations
@@ -19,7 +19,12 @@ import numpy as np
 from drillsim.modes import highest_angular_frequency
 from drillsim.parameters.string_chain import damping_scale
 
-SAFETY = 0.5  # default dt as a fraction of the stability limit
+# default dt as a fraction of the stability limit (simulation.integrator.safety): the
+# limit estimate is at most 2 % optimistic (docs/verification/lumping.md section 4), so
+# the fraction is an accuracy choice: 0.8 keeps drilling statistics within the drift
+# the agitator rule (STEPS_PER_AGITATOR_PERIOD) accepts, but not the stick-slip of a
+# narrow threshold-law band (docs/verification/safety.md), so 0.5 stays the default
+SAFETY = 0.5
 
 
 @dataclass
@@ -35,7 +40,8 @@ class StepLimit:
 
 def step_limit(bundle, hook_mass: float, drill_line_stiffness: float,
                material_damping_ratio: float,
-               material_damping_length: float | None = None) -> StepLimit:
+               material_damping_length: float | None = None,
+               safety: float = SAFETY) -> StepLimit:
     mass = np.concatenate([[hook_mass], bundle.mass])
     k = np.concatenate([[drill_line_stiffness], bundle.k_axial])
     # masses and stiffnesses far apart (each valid alone) overflow k/m or stall LAPACK
@@ -68,14 +74,15 @@ def step_limit(bundle, hook_mass: float, drill_line_stiffness: float,
         zeta = 2.0 * material_damping_ratio * max(scale, 1.0)
     factor = math.sqrt(1.0 + zeta * zeta) - zeta
     limit = 2.0 / max(w_ax, w_t) * factor
-    return StepLimit(limit, w_ax, w_t, SAFETY * limit)
+    return StepLimit(limit, w_ax, w_t, safety * limit)
 
 
 def model_step_limit(model) -> StepLimit:
     plan = model.plan
     return step_limit(model.bundle, plan.rig.hook_mass, plan.rig.drill_line_stiffness,
                       plan.simulation.material_damping_ratio,
-                      plan.simulation.material_damping_length)
+                      plan.simulation.material_damping_length,
+                      plan.simulation.integrator.safety)
 
 
 STEPS_PER_AGITATOR_PERIOD = 40  # accuracy: the default dt resolves the agitator sine
@@ -85,7 +92,7 @@ def choose_step(requested: float | None, limit: StepLimit, output_interval: floa
                 force: bool = False, agitator_frequency: float = 0.0) -> tuple[float, int]:
     """(dt, steps per output sample): dt divides the output interval exactly.
 
-    The default is SAFETY x the stability limit, and at most 1/40 of the agitator period.
+    The default is safety x the stability limit, and at most 1/40 of the agitator period.
 
     Raises ValueError when `requested` exceeds the stable limit and force is False.
     """
@@ -107,7 +114,7 @@ def choose_step(requested: float | None, limit: StepLimit, output_interval: floa
 def step_of_run(requested: float | None, limit: StepLimit, output_interval: float,
                 force: bool = False, agitator_frequency: float = 0.0) -> dict:
     """The step `drillsim run` takes and why (for `drillsim validate`): the target (the
-    requested dt, or SAFETY x the limit, or 1/40 of the agitator period when that is
+    requested dt, or safety x the limit, or 1/40 of the agitator period when that is
     shorter) rounded DOWN so that a whole number of steps fills the output interval.
     Keys: run_time_step, steps_per_output_sample, time_step_target, time_step_source
     ('requested' | 'default' | 'agitator'); the step is None when the requested dt is

@@ -131,7 +131,7 @@ def main() -> None:
         "- **Decision**: the cap stays at 40 steps per period. Relaxing it to 30 would let",
         "  the lumped 30 m mesh run at 2.5 ms (about 1.4x faster), at the price of the",
         "  drift above, which is larger than the default step's own (SAFETY = 0.5 moves the",
-        "  standard deviations by up to 6 %, docs/verification/lumping.md). A user who",
+        "  standard deviations by up to 2.5 % where the limit sets the step, safety.md). A user who",
         "  accepts it sets `simulation.integrator.dt: 2.5 ms`. The spatial error of the",
         "  30 m mesh is larger still (standard deviations 30-64 % against a 3 m mesh,",
         "  lumping.md), so a coarse mesh gains more accuracy from finer segments than",

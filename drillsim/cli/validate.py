@@ -59,7 +59,7 @@ def format_validation(data: dict) -> str:
 
 
 def step_lines(data: dict) -> list[str]:
-    """Why `run` takes the step it takes: the target (the default, half the stable
+    """Why `run` takes the step it takes: the target (the default, safety x the stable
     limit; 1/40 of the agitator period if shorter; or the requested dt) rounded down so
     that a whole number of steps fills simulation.output.interval."""
     dt, every = data.get("run_time_step"), data.get("steps_per_output_sample")

@@ -431,6 +431,11 @@ class Integrator(Strict):
     dt: PositiveTime | None = Field(None, description="default: a safe fraction of the limit "
                                     "(fixed), the accuracy target (implicit)")
     force: bool = Field(False, description="run a dt above the stable limit anyway")
+    safety: Annotated[float, Field(gt=0, le=1)] = Field(
+        0.5, description="fixed: the default dt as a fraction of the stability limit (and "
+        "at most 1/40 of the agitator period); 0.8 takes 1.5-1.6x fewer steps, with the "
+        "drilling statistics within 4.5 % of a 4x finer step but a narrow threshold-law "
+        "band no longer resolved (docs/verification/safety.md)")
     rtol: Annotated[float, Field(gt=0)] = 1e-6
     atol: Annotated[float, Field(gt=0)] = 1e-8
     smoothing_speed: _q("speed", Field(gt=0)) | None = Field(

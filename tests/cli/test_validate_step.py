@@ -126,3 +126,40 @@ def test_no_implicit_hint_for_a_coarse_mesh_or_a_requested_step(extra):
     data = validate_json(*extra)
     assert data["implicit_time_step"] is None
     assert "method: implicit" not in invoke_cli(["validate", HORIZONTAL, *extra]).stdout
+
+
+# --------------------------------------------------------------------------- safety
+def test_the_default_step_is_the_safety_fraction_of_the_limit(tmp_path):
+    """simulation.integrator.safety (docs/verification/safety.md): 0.5 is the default
+    and the step drillsim always took; 0.8 takes 1.25 ms on the shipped 30 m example
+    (0.8 x 1.624 ms, rounded down to divide 10 ms), and run takes what validate says."""
+    default = validate_json()
+    half = validate_json("--set", "simulation.integrator.safety=0.5")
+    assert half == default
+    assert default["default_time_step"] == pytest.approx(0.5 * default["stable_time_step"],
+                                                         rel=1e-12)
+    faster = validate_json("--set", "simulation.integrator.safety=0.8")
+    assert faster["stable_time_step"] == default["stable_time_step"]
+    assert faster["default_time_step"] == pytest.approx(0.8 * faster["stable_time_step"],
+                                                        rel=1e-12)
+    assert faster["run_time_step"] == pytest.approx(0.01 / 8, rel=1e-12)
+    assert default["run_time_step"] == pytest.approx(0.01 / 13, rel=1e-12)
+    out = tmp_path / "r.h5"
+    run = json.loads(invoke_cli(["run", HORIZONTAL, "-o", out, "--duration", "0.02",
+                                 "--json", "--set", "simulation.integrator.safety=0.8"]).stdout)
+    assert run["dt"] == faster["run_time_step"]
+
+
+def test_the_agitator_rule_still_caps_a_larger_fraction():
+    lumped = validate_json("--set", "simulation.lump_short_components=true", "--set",
+                           "simulation.integrator.safety=0.8")
+    assert lumped["time_step_source"] == "agitator"
+    assert lumped["run_time_step"] == pytest.approx(0.01 / 6, rel=1e-12)
+
+
+@pytest.mark.parametrize("value", ["0", "-0.5", "1.5"])
+def test_a_safety_outside_0_1_is_refused_with_its_name(value):
+    result = invoke_cli(["validate", HORIZONTAL, "--set",
+                         f"simulation.integrator.safety={value}"], code=2)
+    assert "simulation.integrator.safety" in result.stderr
+    assert "Traceback" not in result.stderr
