@@ -2,7 +2,8 @@
 """Benchmark of drillsim on this machine; prints the figures the README quotes.
 
 For the shipped horizontal example at 30 m and 10 m segments (and drilling with
-`simulation.lump_short_components: true`): nodes, dt, real-time factor (simulated
+`simulation.lump_short_components: true`, and with `simulation.integrator.safety: 0.8`
+unlumped and lumped, docs/verification/safety.md): nodes, dt, real-time factor (simulated
 seconds per wall second of the run loop, its writing included) and the same per CPU
 second (the writer thread's time included), fixed steps per second and node updates per
 second, peak memory of the run; compile time cold (empty numba cache) and cached;
@@ -289,6 +290,13 @@ def main() -> None:
             r = json.loads(run_py(RUN_ONE, str(PLAN), seg, str(args.duration), out, "drilling",
                                   LUMPED, env=env))
             results[f"seg{seg}_drilling_lumped"] = r
+            # the default step at 0.8 of the limit (docs/verification/safety.md), unlumped
+            # and lumped
+            for key, extra in (("drilling_safety", (SAFETY_08,)),
+                               ("drilling_lumped_safety", (LUMPED, SAFETY_08))):
+                r = json.loads(run_py(RUN_ONE, str(PLAN), seg, str(args.duration), out,
+                                      "drilling", *extra, env=env))
+                results[f"seg{seg}_{key}"] = r
         exe = str(Path(sys.executable).parent / "drillsim")
         # the package's bytecode, as a user's Python writes it at the first import (an
         # environment with PYTHONDONTWRITEBYTECODE, such as CI here, would otherwise
@@ -309,13 +317,15 @@ def main() -> None:
     print(f"machine: {results['machine']}")
     print(f"numba compile of the run kernels: cold {results['compile_cold_s']:.1f} s, "
           f"cached {results['compile_cached_s']:.2f} s")
-    print(f"{'case':<42}{'nodes':>6}{'dt ms':>8}{'RT x':>7}{'CPU x':>7}{'steps/s':>9}"
+    print(f"{'case':<46}{'nodes':>6}{'dt ms':>8}{'RT x':>7}{'CPU x':>7}{'steps/s':>9}"
           f"{'ns/node-step':>13}{'mem MB':>7}{'E res':>9}")
     for seg in ("30", "10"):
-        for mode in ("rotating_off_bottom", "drilling", "drilling_lumped"):
+        for mode in ("rotating_off_bottom", "drilling", "drilling_lumped", "drilling_safety",
+                     "drilling_lumped_safety"):
             r = results[f"seg{seg}_{mode}"]
-            label = seg + " m segments, " + mode.replace("_lumped", ", lumped")
-            print(f"{label:<42}{r['nodes']:>6}{r['dt'] * 1e3:>8.3f}"
+            label = seg + " m segments, " + mode.replace("_lumped", ", lumped").replace(
+                "_safety", ", safety 0.8")
+            print(f"{label:<46}{r['nodes']:>6}{r['dt'] * 1e3:>8.3f}"
                   f"{r['realtime_factor']:>7.0f}{r['realtime_factor_cpu']:>7.0f}"
                   f"{r['steps_per_s']:>9.0f}"
                   f"{r['ns_per_node_step']:>13.1f}{r['peak_memory_mb']:>7.0f}"
@@ -336,6 +346,7 @@ def main() -> None:
 
 
 LUMPED = "simulation.lump_short_components=true"
+SAFETY_08 = "simulation.integrator.safety=0.8"
 SPEED_CASES = [("30", "rotating_off_bottom"), ("30", "drilling"),
                ("10", "rotating_off_bottom"), ("10", "drilling")]
 # the side-by-side cases (--against): the speed cases, and the 1000-node implicit case
