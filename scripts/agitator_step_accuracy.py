@@ -45,10 +45,27 @@ CHANNELS = {
     "ROP (m/h)": ("bit/rate_of_penetration", 3600.0),
 }
 
+
+
+def window_stats(path, duration: float, window: float, channels: dict) -> dict:
+    """{channel: [mean, std]} over the last `window` s of a run of `duration` s, each
+    channel (HDF5 dataset, scale) of `channels` scaled to its table unit."""
+    import h5py
+    import numpy as np
+
+    with h5py.File(path, "r") as f:
+        t = f["time"][()]
+        sel = t >= duration - window
+        return {name: [float(np.mean(f[key][()][sel]) * scale),
+                       float(np.std(f[key][()][sel]) * scale)]
+                for name, (key, scale) in channels.items()}
+
+
 ONE_RUN = r"""
 import json, sys
 from pathlib import Path
-import h5py, numpy as np
+sys.path.insert(0, "scripts")
+from agitator_step_accuracy import window_stats
 from drillsim import simulation
 from drillsim.config.loader import load_plan
 plan, mode, dt, out, duration, window = sys.argv[1:7]
@@ -56,13 +73,29 @@ channels = json.loads(sys.argv[7])
 loaded = load_plan(plan, [f"operation.mode={mode}", "simulation.lump_short_components=true",
                           f"simulation.integrator.dt={dt}"])
 result = simulation.run(loaded, Path(out), overwrite=True, duration=float(duration))
-with h5py.File(out, "r") as f:
-    t = f["time"][()]
-    sel = t >= float(duration) - float(window)
-    stats = {name: [float(np.mean(f[key][()][sel]) * s), float(np.std(f[key][()][sel]) * s)]
-             for name, (key, s) in channels.items()}
+stats = window_stats(out, float(duration), float(window), channels)
 print(json.dumps({"stats": stats, "wall": result.wall_time}))
 """
+
+
+def deviation(value: float, reference: float) -> float:
+    """value - reference in % of the reference (0 where the reference is 0)."""
+    return 100.0 * (value - reference) / abs(reference) if reference else 0.0
+
+
+def stats_table(rows: list, reference: dict) -> list[str]:
+    """A markdown table, a row per (label, stats) of `rows`: each channel's mean and
+    standard deviation (window_stats) with its deviation in % from `reference`."""
+    lines = ["| dt | " + " | ".join(f"{c} mean | std" for c in CHANNELS) + " |",
+             "|---|" + "---|---|" * len(CHANNELS)]
+    for label, stats in rows:
+        cells = []
+        for name in CHANNELS:
+            (mean, std), (mean0, std0) = stats[name], reference[name]
+            cells += [f"{mean:.4g} ({deviation(mean, mean0):+.2f})",
+                      f"{std:.4g} ({deviation(std, std0):+.1f})"]
+        lines.append(f"| {label} | " + " | ".join(cells) + " |")
+    return lines
 
 
 def run(mode: str, dt: float, out: Path, generic: bool = False) -> dict:
@@ -142,19 +175,9 @@ def main() -> None:
         "",
     ]
     for mode, found in rows.items():
-        ref = found[0][1]["stats"]
-        lines += [f"## {mode}", "",
-                  "| dt | " + " | ".join(f"{c} mean | std" for c in CHANNELS) + " |",
-                  "|---|" + "---|---|" * len(CHANNELS)]
-        for label, res in found:
-            cells = []
-            for name in CHANNELS:
-                m, s = res["stats"][name]
-                m0, s0 = ref[name]
-                dm = 100 * (m - m0) / abs(m0) if m0 else 0.0
-                ds = 100 * (s - s0) / abs(s0) if s0 else 0.0
-                cells += [f"{m:.4g} ({dm:+.2f})", f"{s:.4g} ({ds:+.1f})"]
-            lines.append(f"| {label} | " + " | ".join(cells) + " |")
+        lines += [f"## {mode}", ""]
+        lines += stats_table([(label, res["stats"]) for label, res in found],
+                             found[0][1]["stats"])
         lines.append("")
     args.out.write_text("\n".join(lines), encoding="utf-8")
     print(f"wrote {args.out}")

@@ -32,6 +32,8 @@ import sys
 import tempfile
 from pathlib import Path
 
+from agitator_step_accuracy import CHANNELS, deviation, stats_table  # the same statistics
+
 ROOT = Path(__file__).resolve().parents[1]
 DURATION = 40.0  # s simulated
 WINDOW = 20.0  # s at the end the statistics are taken over
@@ -46,18 +48,11 @@ CASES = {  # label: (plan, overrides)
         "simulation.segment_length=10", "simulation.lump_short_components=true"]),
     "build-and-hold well, 30 m": ("build_and_hold_well.yaml", []),
 }
-CHANNELS = {
-    "WOB (kN)": ("bit/weight_on_bit", 1e-3),
-    "bit speed (rad/s)": ("bit/angular_velocity", 1.0),
-    "hookload (kN)": ("surface/hookload", 1e-3),
-    "surface torque (kN m)": ("surface/torque", 1e-3),
-    "ROP (m/h)": ("bit/rate_of_penetration", 3600.0),
-}
-
 ONE_RUN = r"""
 import json, sys
 from pathlib import Path
-import h5py, numpy as np
+sys.path.insert(0, "scripts")
+from agitator_step_accuracy import window_stats
 from drillsim import simulation, stability
 from drillsim.config.loader import load_plan
 plan, out, duration, window = sys.argv[1], sys.argv[2], float(sys.argv[3]), float(sys.argv[4])
@@ -65,11 +60,7 @@ channels, overrides = json.loads(sys.argv[5]), json.loads(sys.argv[6])
 loaded = load_plan(plan, ["operation.mode=drilling"] + overrides)
 limit = stability.model_step_limit(simulation.prepare(loaded)).stable_time_step
 result = simulation.run(loaded, Path(out), overwrite=True, duration=duration)
-with h5py.File(out, "r") as f:
-    t = f["time"][()]
-    sel = t >= duration - window
-    stats = {name: [float(np.mean(f[key][()][sel]) * s), float(np.std(f[key][()][sel]) * s)]
-             for name, (key, s) in channels.items()}
+stats = window_stats(out, duration, window, channels)
 print(json.dumps({"stats": stats, "dt": result.dt, "limit": limit}))
 """
 
@@ -109,6 +100,13 @@ print(json.dumps({"dt": result.dt, "metrics": drillsim_metrics(out)}))
 """
 
 
+def peer_band_metrics() -> dict:
+    """The peer's metrics of the band_0.2 run (docs/validation/data/, its own code's)."""
+    data = json.loads((ROOT / "docs" / "validation" / "data"
+                       / "aarsnes_shor_well_b_peer.json").read_text())
+    return next(r["metrics"] for r in data["runs"] if r["name"] == f"band_{BAND_RAD_S:g}")
+
+
 def band_run(safety: float, out: Path) -> dict:
     done = subprocess.run(
         [sys.executable, "-c", BAND_RUN, str(ROOT / "scripts" / "validation"),
@@ -118,10 +116,6 @@ def band_run(safety: float, out: Path) -> dict:
     if done.returncode != 0:
         raise SystemExit(f"Well B band run at safety {safety} failed:\n{done.stderr[-3000:]}")
     return json.loads(done.stdout.strip().splitlines()[-1])
-
-
-def deviation(value: float, reference: float) -> float:
-    return 100.0 * (value - reference) / abs(reference) if reference else 0.0
 
 
 def main() -> None:
@@ -155,29 +149,24 @@ def main() -> None:
                                                             reference[c][k])) for k in (0, 1))
                                           for c in CHANNELS)))
             lines = [f"## {label}", "",
-                     f"Stability limit {rows[0][1]['limit'] * 1e3:.3f} ms.", "",
-                     "| dt | " + " | ".join(f"{c} mean | std" for c in CHANNELS) + " |",
-                     "|---|" + "---|---|" * len(CHANNELS)]
-            for row_label, found in rows:
-                cells = []
+                     f"Stability limit {rows[0][1]['limit'] * 1e3:.3f} ms.", ""]
+            lines += stats_table([(row_label, found["stats"]) for row_label, found in rows],
+                                 reference)
+            for fraction, (_, found) in zip(FRACTIONS, rows[1:1 + len(FRACTIONS)]):
                 for name in CHANNELS:
-                    mean, std = found["stats"][name]
-                    mean0, std0 = reference[name]
-                    dm, ds = deviation(mean, mean0), deviation(std, std0)
-                    cells += [f"{mean:.4g} ({dm:+.2f})", f"{std:.4g} ({ds:+.1f})"]
-                    for fraction in FRACTIONS:
-                        biggest = max(abs(dm), abs(ds))
-                        if (row_label.startswith(f"safety {fraction}:") and not limited
-                                and biggest > worst[fraction][0]):
-                            worst[fraction] = (biggest, f"{label}, {name}")
-                lines.append(f"| {row_label} | " + " | ".join(cells) + " |")
+                    biggest = max(abs(deviation(found["stats"][name][k], reference[name][k]))
+                                  for k in (0, 1))
+                    if not limited and biggest > worst[fraction][0]:
+                        worst[fraction] = (biggest, f"{label}, {name}")
             tables += lines + [""]
             print(label, "done", flush=True)
         band = [(fraction, band_run(fraction, out)) for fraction in BAND_FRACTIONS]
         print("Well B band done", flush=True)
+    peer = peer_band_metrics()
     tables += [f"## Well B, threshold band narrowed to {BAND_RAD_S:g} rad/s", "",
                "The validation case band_0.2 (docs/validation/aarsnes_shor_well_b.md; the "
-               "peer: period 8.90 s, stuck fraction 0.293), drillsim's default step at "
+               f"peer: period {peer['period_s']:.2f} s, stuck fraction "
+               f"{peer['stuck_fraction']:.3f}), drillsim's default step at "
                "each fraction of the limit, metrics over the last 60 s.", "",
                "| safety | dt (ms) | period (s) | bit speed (rpm) | stuck fraction |",
                "|---|---|---|---|---|"]
@@ -222,7 +211,7 @@ def main() -> None:
         "not resolved at 0.8: its stuck fraction is "
         f"{spread[0]:.2f}-{spread[1]:.2f} from safety {BAND_FRACTIONS[0]:g} to 0.5 (the "
         f"scatter of a stick-slip limit cycle), {stuck[0.65]:.2f} at 0.65 and "
-        f"{stuck[0.8]:.2f} at 0.8 (the peer: 0.293). The likely cause: the law holds a "
+        f"{stuck[0.8]:.2f} at 0.8 (the peer: {peer['stuck_fraction']:.3f}). The likely cause: the law holds a "
         "contact whose speed ends a step inside its band, and a longer step can pass "
         "over a narrow band.",
         "- **Decision**: the default stays 0.5, and `simulation.integrator.safety` makes "
