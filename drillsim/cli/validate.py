@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import List, Optional
 
@@ -47,7 +48,7 @@ def format_validation(data: dict) -> str:
         f"  axial modes         {freq_a} Hz",
         f"  torsional modes     {freq_t} Hz",
         f"  stable time step    {data['stable_time_step'] * 1e3:.3f} ms "
-        f"(default dt {data['default_time_step'] * 1e3:.3f} ms)",
+        f"(default dt {data['default_time_step'] * 1e3:.3f} ms{_fraction(data)})",
         *step_lines(data),
         *lumping_hint(data),
         *implicit_hint(data),
@@ -56,6 +57,15 @@ def format_validation(data: dict) -> str:
         lines += ["  " + line for line in
                   buckling_text(data["buckling"], data["buckling"]["case"]).splitlines()]
     return "\n".join(lines)
+
+
+def _fraction(data: dict) -> str:
+    """', 0.5 x': the default dt as the fraction of the stable step it is
+    (simulation.integrator.safety); empty where the stable step is not a number."""
+    stable = data["stable_time_step"]
+    if not (stable > 0 and math.isfinite(stable)):
+        return ""
+    return f", {data['default_time_step'] / stable:.2g} x"
 
 
 def step_lines(data: dict) -> list[str]:

@@ -163,3 +163,10 @@ def test_a_safety_outside_0_1_is_refused_with_its_name(value):
                          f"simulation.integrator.safety={value}"], code=2)
     assert "simulation.integrator.safety" in result.stderr
     assert "Traceback" not in result.stderr
+
+
+def test_validate_names_the_fraction_of_the_stable_step():
+    text = invoke_cli(["validate", HORIZONTAL, "--set",
+                       "simulation.integrator.safety=0.8"]).stdout
+    assert "(default dt 1.299 ms, 0.8 x)" in text
+    assert "(default dt 0.812 ms, 0.5 x)" in invoke_cli(["validate", HORIZONTAL]).stdout
