@@ -88,6 +88,14 @@ def assert_incomplete_but_readable(path: Path, min_samples: int = 1) -> int:
 
 
 # --------------------------------------------------------------------------- invalid plan
+def test_a_safety_above_1_names_its_line_and_the_limit(tmp_path):
+    plan, text = edited_plan(tmp_path, ("simulation:\n",
+                                        "simulation:\n  integrator:\n    safety: 2\n"))
+    result = invoke("validate", plan, code=2)
+    line = line_of(text, "safety: 2")
+    assert f"simulation.integrator.safety (line {line}): must be <= 1, got 2" in result.stderr
+
+
 def test_unknown_key_names_path_and_line(tmp_path):
     plan, text = edited_plan(tmp_path, ("  surface_rpm: 60", "  surface_rpmm: 60"))
     for command in ("validate", "torque-drag", "run"):

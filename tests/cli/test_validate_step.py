@@ -171,14 +171,3 @@ def test_validate_names_the_fraction_of_the_stable_step():
     assert "(default dt 1.299 ms, 0.8 x)" in text
     assert "(default dt 0.812 ms, 0.5 x)" in invoke_cli(["validate", HORIZONTAL]).stdout
 
-
-def test_a_bad_safety_in_the_plan_names_its_line(tmp_path):
-    text = HORIZONTAL.read_text().replace(
-        "simulation:\n", "simulation:\n  integrator:\n    safety: 2\n", 1)
-    plan = tmp_path / "plan.yaml"
-    plan.write_text(text)
-    result = invoke_cli(["validate", plan], code=2)
-    line = next(n for n, s in enumerate(text.splitlines(), 1) if "safety: 2" in s)
-    assert "simulation.integrator.safety" in result.stderr
-    assert f"line {line}" in result.stderr
-    assert "must be <= 1, got 2" in result.stderr
