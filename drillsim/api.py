@@ -32,7 +32,7 @@ from drillsim.errors import ConfigError, DrillsimError, FieldDataError, OutputEr
 from drillsim.model import resolved_variants
 from drillsim.modes import axial_frequencies, torsional_frequencies
 from drillsim.params import build_bundle, hole_depth, normal_force_bundle
-from drillsim.stability import step_limit
+from drillsim.stability import model_step_limit, step_limit
 from drillsim.torque_drag import buckling_for_operation, buckling_json, lockup_wob
 from drillsim.torque_drag import torque_drag as soft_string_torque_drag
 from drillsim.trajectory import trajectory_from_config
@@ -101,10 +101,7 @@ def validate(plan: PlanLike, overrides: Sequence[str] | None = None) -> dict:
     depth = hole_depth(plan)
     end = trajectory.at(depth)
     try:
-        limit = step_limit(bundle, plan.rig.hook_mass, plan.rig.drill_line_stiffness,
-                           plan.simulation.material_damping_ratio,
-                           plan.simulation.material_damping_length,
-                           plan.simulation.integrator.safety)
+        limit = model_step_limit(model)  # the limit and default step `run` uses
         axial = axial_frequencies(bundle, 5).tolist()
         torsional = torsional_frequencies(bundle, 5).tolist()
     except ValueError as exc:  # a string whose modes cannot be computed (as at `run`)
