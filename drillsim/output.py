@@ -172,7 +172,10 @@ def write_chunks(ds, first: int, values: np.ndarray, layout: ChunkLayout | None 
         ds[first:first + len(values)] = values
         return
     level = COMPRESSION["compression_opts"]
-    data = np.ascontiguousarray(values, dtype=layout.dtype)
+    # a value beyond float32's range (a diverging run, before its state is non-finite
+    # in float64) is stored as inf, as HDF5's conversion does, without numpy's warning
+    with np.errstate(over="ignore"):
+        data = np.ascontiguousarray(values, dtype=layout.dtype)
     itemsize = data.dtype.itemsize
     trailing = (0,) * (data.ndim - 1)
     for start in range(0, len(data), chunk):
