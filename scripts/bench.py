@@ -1,9 +1,9 @@
 #!/usr/bin/env python
 """Benchmark of drillsim on this machine; prints the figures the README quotes.
 
-For the shipped horizontal example at 30 m and 10 m segments (and drilling with
-`simulation.lump_short_components: true`, and with `simulation.integrator.safety: 0.8`
-unlumped and lumped, docs/verification/safety.md): nodes, dt, real-time factor (simulated
+For the shipped horizontal example at 30 m and 10 m segments (and drilling on the
+unlumped mesh of the earlier versions, `simulation.lump_short_components: false`, and
+with `simulation.integrator.safety: 0.8` on either mesh, docs/verification/safety.md): nodes, dt, real-time factor (simulated
 seconds per wall second of the run loop, its writing included) and the same per CPU
 second (the writer thread's time included), fixed steps per second and node updates per
 second, peak memory of the run; compile time cold (empty numba cache) and cached;
@@ -286,14 +286,14 @@ def main() -> None:
                 r = json.loads(run_py(RUN_ONE, str(PLAN), seg, str(args.duration), out, mode,
                                       env=env))
                 results[f"seg{seg}_{mode}"] = r
-            # the same string with its short components lumped (validate's hint)
+            # the same string with each short component on a segment of its own
             r = json.loads(run_py(RUN_ONE, str(PLAN), seg, str(args.duration), out, "drilling",
-                                  LUMPED, env=env))
-            results[f"seg{seg}_drilling_lumped"] = r
-            # the default step at 0.8 of the limit (docs/verification/safety.md), unlumped
-            # and lumped
+                                  UNLUMPED, env=env))
+            results[f"seg{seg}_drilling_unlumped"] = r
+            # the default step at 0.8 of the limit (docs/verification/safety.md), on the
+            # default mesh and unlumped
             for key, extra in (("drilling_safety", (SAFETY_08,)),
-                               ("drilling_lumped_safety", (LUMPED, SAFETY_08))):
+                               ("drilling_unlumped_safety", (UNLUMPED, SAFETY_08))):
                 r = json.loads(run_py(RUN_ONE, str(PLAN), seg, str(args.duration), out,
                                       "drilling", *extra, env=env))
                 results[f"seg{seg}_{key}"] = r
@@ -320,10 +320,10 @@ def main() -> None:
     print(f"{'case':<46}{'nodes':>6}{'dt ms':>8}{'RT x':>7}{'CPU x':>7}{'steps/s':>9}"
           f"{'ns/node-step':>13}{'mem MB':>7}{'E res':>9}")
     for seg in ("30", "10"):
-        for mode in ("rotating_off_bottom", "drilling", "drilling_lumped", "drilling_safety",
-                     "drilling_lumped_safety"):
+        for mode in ("rotating_off_bottom", "drilling", "drilling_unlumped", "drilling_safety",
+                     "drilling_unlumped_safety"):
             r = results[f"seg{seg}_{mode}"]
-            label = seg + " m segments, " + mode.replace("_lumped", ", lumped").replace(
+            label = seg + " m segments, " + mode.replace("_unlumped", ", unlumped").replace(
                 "_safety", ", safety 0.8")
             print(f"{label:<46}{r['nodes']:>6}{r['dt'] * 1e3:>8.3f}"
                   f"{r['realtime_factor']:>7.0f}{r['realtime_factor_cpu']:>7.0f}"
@@ -345,7 +345,7 @@ def main() -> None:
         _print_implicit(results, False, header=False)
 
 
-LUMPED = "simulation.lump_short_components=true"
+UNLUMPED = "simulation.lump_short_components=false"
 SAFETY_08 = "simulation.integrator.safety=0.8"
 SPEED_CASES = [("30", "rotating_off_bottom"), ("30", "drilling"),
                ("10", "rotating_off_bottom"), ("10", "drilling")]

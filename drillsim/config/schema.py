@@ -499,7 +499,7 @@ class Simulation(Strict):
         "component W sin(a) alone, no tension x curvature term, the simplification of "
         "several published models, for side-by-side comparisons")
     lump_short_components: bool = Field(
-        False, description="components shorter than segment_length join the segment above "
+        True, description="components shorter than segment_length join the segment above "
         "(mass and inertia at its node, compliance in series) instead of a short segment of "
         "their own, so the step is set by segment_length; force points (agitator, "
         "stabilizer, mud motor, bit) keep their node (drillsim.lumping)")

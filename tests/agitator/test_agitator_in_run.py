@@ -45,11 +45,14 @@ def test_replayed_sine_table_matches_the_builtin_sine(tmp_path):
     10 s mean of WOB drifts by 0.1-0.7 % whatever the replay does: a chaotic quantity,
     not a test of the replay. Without wall stick-slip the response is smooth in the
     forcing: measured agreement 1e-7 .. 8e-5 (wob_std); 1e-3 is three times the relative
-    forcing difference."""
-    builtin = _run(tmp_path, "sine", SLIDING + FRICTIONLESS + [
+    forcing difference. Both runs take the same step: left to the default rules they do
+    not on the lumped mesh, where the agitator sets the step (the built-in 5 Hz sine
+    2.5 ms, the table 1.667 ms), and the summaries would compare two steps."""
+    same_step = ["simulation.integrator.dt=1 ms"]
+    builtin = _run(tmp_path, "sine", SLIDING + FRICTIONLESS + same_step + [
         "string.agitator.frequency=5", "string.agitator.force_amplitude=40 kN"])
     table = _sine_table(tmp_path / "sine.csv", 5.0, 40e3)
-    replay = _run(tmp_path, "table", SLIDING + FRICTIONLESS + [
+    replay = _run(tmp_path, "table", SLIDING + FRICTIONLESS + same_step + [
         f"string.agitator.force_table={table}"])
     a, b = summarize(builtin), summarize(replay)
     for key in ("wob_mean", "wob_std", "surface_wob_mean", "rop_mean", "hookload_mean",

@@ -30,7 +30,8 @@ DRILLSIM = Path(sys.executable).with_name("drillsim")
 if not DRILLSIM.exists():  # not run from the venv's python: the one on PATH
     DRILLSIM = Path(shutil.which("drillsim") or "drillsim")
 
-# a dt far above the stable limit, forced: the state becomes non-finite within 2 s. With
+# a dt far above the stable limit, forced: the state becomes non-finite within 3 s (at
+# 2.02 s on the default mesh, short components lumped; within 2 s on the unlumped). With
 # the helical contact force (the default since issue 15) the growing compression also
 # raises the wall friction, which slows the divergence (non-finite at 3.3 s), so the
 # fault runs keep the soft-string normal force of the time these tests were written.
@@ -194,7 +195,7 @@ def test_existing_output_needs_overwrite(tmp_path):
 # --------------------------------------------------------------------------- non-finite run
 def test_non_finite_run_exits_3_and_keeps_the_file(tmp_path):
     out = tmp_path / "blowup.h5"
-    result = invoke("run", HORIZONTAL, "-o", out, "--duration", "2", *UNSTABLE, code=3)
+    result = invoke("run", HORIZONTAL, "-o", out, "--duration", "3", *UNSTABLE, code=3)
     err = result.stderr
     assert "non-finite" in err
     assert "t = " in err and " s" in err
@@ -204,19 +205,19 @@ def test_non_finite_run_exits_3_and_keeps_the_file(tmp_path):
     with h5py.File(out, "r") as f:
         assert "non-finite" in f.attrs["error"]
         t_end = float(f["time"][-1])
-    assert nt < 201 and t_end < 2.0
+    assert nt < 301 and t_end < 3.0
     assert f"t = {t_end:.4f} s" in err
 
 
 def test_non_finite_run_json_keeps_stdout_clean(tmp_path):
     out = tmp_path / "blowup.h5"
-    result = invoke("run", HORIZONTAL, "-o", out, "--duration", "2", "--json", *UNSTABLE, code=3)
+    result = invoke("run", HORIZONTAL, "-o", out, "--duration", "3", "--json", *UNSTABLE, code=3)
     assert result.stdout == ""
 
 
 def test_incomplete_run_summary_and_plot(tmp_path):
     out = tmp_path / "blowup.h5"
-    invoke("run", HORIZONTAL, "-o", out, "--duration", "2", "--quiet", *UNSTABLE, code=3)
+    invoke("run", HORIZONTAL, "-o", out, "--duration", "3", "--quiet", *UNSTABLE, code=3)
     data = json.loads(invoke("summary", out, "--json", "--from", "0", code=0).stdout)
     assert data["complete"] is False
     invoke("plot", out, "-o", tmp_path / "blowup.png", code=0)

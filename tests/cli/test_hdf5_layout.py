@@ -244,10 +244,10 @@ def test_xarray_datatree_labels_the_groups_with_time(horizontal):
 def test_xarray_opens_an_incomplete_run(tmp_path):
     out = tmp_path / "blowup.h5"
     result = CliRunner().invoke(app, [
-        "run", str(HORIZONTAL), "-o", str(out), "--duration", "2", "--quiet",
+        "run", str(HORIZONTAL), "-o", str(out), "--duration", "3", "--quiet",
         "--set", "simulation.integrator.dt=0.01", "--set", "simulation.integrator.force=true",
         # the soft-string normal force: with the helical contact force (the default
-        # since issue 15) the divergence is slower and not non-finite within 2 s
+        # since issue 15) the divergence is slower and not non-finite within 3 s
         "--set", "simulation.buckling=none"])
     assert result.exit_code == 3, result.stderr
     with h5py.File(out, "r") as f:

@@ -12,6 +12,10 @@ from tests.cli_runner import invoke_cli
 
 CONFIGS = Path(__file__).resolve().parents[2] / "configs"
 HORIZONTAL = CONFIGS / "horizontal_well.yaml"
+# the mesh of the earlier versions, each short component on a segment of its own: there
+# the 6 m agitator's segment sets the stable step, which the tests of that limit need
+# (on the default mesh the agitator's 40 steps per period set it)
+UNLUMPED = ("--set", "simulation.lump_short_components=false")
 
 
 def validate_json(*extra):
@@ -19,14 +23,14 @@ def validate_json(*extra):
 
 
 def test_the_default_step_is_rounded_down_to_divide_the_output_interval():
-    data = validate_json()
+    data = validate_json(*UNLUMPED)
     interval, every = data["output_interval"], data["steps_per_output_sample"]
     assert data["time_step_source"] == "default"
     assert data["time_step_target"] == data["default_time_step"]
     # the fewest whole steps per sample that are no longer than the default dt
     assert data["run_time_step"] == interval / every <= data["default_time_step"]
     assert interval / (every - 1) > data["default_time_step"]
-    text = invoke_cli(["validate", HORIZONTAL]).stdout
+    text = invoke_cli(["validate", HORIZONTAL, *UNLUMPED]).stdout
     assert f"{data['run_time_step'] * 1e3:.3f} ms = 10 ms output interval / {every} steps" in text
     assert "divides simulation.output.interval" in text
     assert max(len(line) for line in text.splitlines()) <= 80
@@ -57,8 +61,9 @@ def test_lsoda_has_no_fixed_step():
 
 def test_implicit_step_is_explained_and_is_the_one_run_takes(tmp_path):
     # method implicit: no stability limit; the shipped plan's agitator binds (40 steps
-    # per period of 12.8 Hz -> 1.95 ms, rounded down to 1.667 ms)
-    implicit = ("--set", "simulation.integrator.method=implicit")
+    # per period of 12.8 Hz -> 1.95 ms, rounded down to 1.667 ms), above the fixed
+    # step's limit on the unlumped mesh
+    implicit = ("--set", "simulation.integrator.method=implicit", *UNLUMPED)
     data = validate_json(*implicit)
     assert data["time_step_source"] == "agitator"
     assert data["run_time_step"] == pytest.approx(0.01 / 6, rel=1e-12)
@@ -78,22 +83,23 @@ def test_implicit_step_is_explained_and_is_the_one_run_takes(tmp_path):
 
 def test_a_short_component_that_sets_the_step_gets_the_lumping_hint():
     """The 6 m agitator of the 30 m mesh sets the stable step (issue 16): validate names
-    it and gives the step with lump_short_components, which the lumped plan then has."""
-    data = validate_json()
+    it and gives the step with lump_short_components, which the lumped plan (the default)
+    then has."""
+    data = validate_json(*UNLUMPED)
     setter = data["step_set_by"]
     assert setter["type"] == "agitator" and setter["length"] == pytest.approx(6.0)
     lumped = data["lumped_stable_time_step"]
     assert lumped > 3 * data["stable_time_step"]
-    text = invoke_cli(["validate", HORIZONTAL]).stdout
+    text = invoke_cli(["validate", HORIZONTAL, *UNLUMPED]).stdout
     assert "the 6 m agitator (string[3]) sets the stable step" in text
     assert f"simulation.lump_short_components: true gives {lumped * 1e3:.3f} ms" in text
     assert max(len(line) for line in text.splitlines()) <= 80
     # lumped: no hint, and the stable step is the one the hint announced
-    on = validate_json("--set", "simulation.lump_short_components=true")
+    on = validate_json()
+    assert on == validate_json("--set", "simulation.lump_short_components=true")
     assert on["lumped_stable_time_step"] is None
     assert on["stable_time_step"] == pytest.approx(lumped, rel=1e-12)
-    assert "hint" not in invoke_cli(["validate", HORIZONTAL, "--set",
-                                     "simulation.lump_short_components=true"]).stdout
+    assert "hint" not in invoke_cli(["validate", HORIZONTAL]).stdout
 
 
 def test_no_hint_where_the_segments_set_the_step():
@@ -132,13 +138,14 @@ def test_no_implicit_hint_for_a_coarse_mesh_or_a_requested_step(extra):
 def test_the_default_step_is_the_safety_fraction_of_the_limit(tmp_path):
     """simulation.integrator.safety (docs/verification/safety.md): 0.5 is the default
     and the step drillsim always took; 0.8 takes 1.25 ms on the shipped 30 m example
-    (0.8 x 1.624 ms, rounded down to divide 10 ms), and run takes what validate says."""
-    default = validate_json()
-    half = validate_json("--set", "simulation.integrator.safety=0.5")
+    unlumped (0.8 x 1.624 ms, rounded down to divide 10 ms), and run takes what validate
+    says."""
+    default = validate_json(*UNLUMPED)
+    half = validate_json(*UNLUMPED, "--set", "simulation.integrator.safety=0.5")
     assert half == default
     assert default["default_time_step"] == pytest.approx(0.5 * default["stable_time_step"],
                                                          rel=1e-12)
-    faster = validate_json("--set", "simulation.integrator.safety=0.8")
+    faster = validate_json(*UNLUMPED, "--set", "simulation.integrator.safety=0.8")
     assert faster["stable_time_step"] == default["stable_time_step"]
     assert faster["default_time_step"] == pytest.approx(0.8 * faster["stable_time_step"],
                                                         rel=1e-12)
@@ -146,13 +153,13 @@ def test_the_default_step_is_the_safety_fraction_of_the_limit(tmp_path):
     assert default["run_time_step"] == pytest.approx(0.01 / 13, rel=1e-12)
     out = tmp_path / "r.h5"
     run = json.loads(invoke_cli(["run", HORIZONTAL, "-o", out, "--duration", "0.02",
-                                 "--json", "--set", "simulation.integrator.safety=0.8"]).stdout)
+                                 "--json", *UNLUMPED, "--set",
+                                 "simulation.integrator.safety=0.8"]).stdout)
     assert run["dt"] == faster["run_time_step"]
 
 
 def test_the_agitator_rule_still_caps_a_larger_fraction():
-    lumped = validate_json("--set", "simulation.lump_short_components=true", "--set",
-                           "simulation.integrator.safety=0.8")
+    lumped = validate_json("--set", "simulation.integrator.safety=0.8")
     assert lumped["time_step_source"] == "agitator"
     assert lumped["run_time_step"] == pytest.approx(0.01 / 6, rel=1e-12)
 
@@ -166,8 +173,11 @@ def test_a_safety_outside_0_1_is_refused_with_its_name(value):
 
 
 def test_validate_names_the_fraction_of_the_stable_step():
-    text = invoke_cli(["validate", HORIZONTAL, "--set",
+    text = invoke_cli(["validate", HORIZONTAL, *UNLUMPED, "--set",
                        "simulation.integrator.safety=0.8"]).stdout
     assert "(default dt 1.299 ms, 0.8 x)" in text
-    assert "(default dt 0.812 ms, 0.5 x)" in invoke_cli(["validate", HORIZONTAL]).stdout
+    assert "(default dt 0.812 ms, 0.5 x)" in invoke_cli(["validate", HORIZONTAL,
+                                                        *UNLUMPED]).stdout
+    # the default mesh: 0.5 x the 6.06 ms limit, above the agitator's cap
+    assert "(default dt 3.028 ms, 0.5 x)" in invoke_cli(["validate", HORIZONTAL]).stdout
 

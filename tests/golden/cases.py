@@ -23,6 +23,10 @@ GOLDEN = Path(__file__).resolve().parent
 
 # short runs: a 0.5 s start-up ramp, 3 s simulated, a sample every 0.1 s
 SHORT = ["operation.ramp_time=0.5", "simulation.output.interval=0.1"]
+# every case below runs on the discretisation of the earlier versions (each component its
+# own segments), which stays the regression reference; the `*_lumped` cases
+# (LUMPED_CASES) run on the default mesh, short components lumped (drillsim.lumping)
+UNLUMPED = ["simulation.lump_short_components=false"]
 DURATION = 3.0
 LSODA_DURATION = 0.4
 
@@ -67,6 +71,17 @@ CASES: dict[str, tuple[str, list[str], float]] = {
                         ["simulation.integrator.method=lsoda", "operation.mode=drilling",
                          "bit_rock.model=detournay", "top_drive.control=pi"], LSODA_DURATION),
 }
+CASES = {name: (plan, UNLUMPED + overrides, duration)
+         for name, (plan, overrides, duration) in CASES.items()}
+# the default mesh (lump_short_components: true): the plans with short components
+LUMPED_CASES: dict[str, tuple[str, list[str], float]] = {
+    "hw_drilling_lumped": (HW, ["operation.mode=drilling"], DURATION),
+    "hw_sliding_lumped": (HW, ["operation.mode=sliding"], DURATION),
+    "hw_implicit_lumped": (HW, ["simulation.integrator.method=implicit",
+                                "operation.mode=drilling"], DURATION),
+    "build_and_hold_lumped": ("build_and_hold_well.yaml", [], DURATION),
+}
+CASES.update(LUMPED_CASES)
 
 NEEDS_SHARED = {"volve_f9a"}
 

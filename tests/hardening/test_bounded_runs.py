@@ -12,6 +12,7 @@ signal handler can raise the flag while it computes).
 
 from __future__ import annotations
 
+import json
 import signal
 import subprocess
 import sys
@@ -25,8 +26,12 @@ from tests.hardening.conftest import HORIZONTAL
 from tests.run_probe import WAIT_LIMIT, wait_for_file
 
 
-def _plan_with_tiny(tmp_path, kind: str, length: float = 8e-12):
+def _plan_with_tiny(tmp_path, kind: str, length: float = 8e-12, lump: bool = False):
+    """The horizontal example with a `length` m component of `kind`; on the unlumped mesh
+    (each component its own segment, where such a component sets the step) unless
+    `lump`."""
     data = yaml.safe_load(HORIZONTAL.read_text())
+    data["simulation"]["lump_short_components"] = lump
     string = data["string"]
     motor = [c["type"] for c in string].index("mud_motor")
     if kind == "collar":  # a new collar just above the motor
@@ -55,6 +60,18 @@ def test_run_refuses_it_before_writing_anything(tmp_path):
     result = invoke_cli(["run", plan, "-o", out, "--duration", "2"], code=2)
     assert "string." in result.stderr and "collar" in result.stderr
     assert not out.exists()
+
+
+@pytest.mark.parametrize("kind", ["collar", "mud_motor", "agitator"])
+def test_the_default_mesh_lumps_it_and_runs(tmp_path, kind):
+    """Lumped into the segment above (the default), the tiny component sets no step: the
+    run takes the step of the 30 m mesh."""
+    plan, _ = _plan_with_tiny(tmp_path, kind, lump=True)
+    out = tmp_path / "lumped.h5"
+    invoke_cli(["run", plan, "-o", out, "--duration", "0.1", "--quiet"])
+    with h5py.File(out, "r") as f:
+        assert bool(f.attrs["complete"])
+        assert json.loads(f.attrs["integrator"])["dt"] > 1e-3
 
 
 def test_a_sensible_short_component_still_runs(tmp_path):

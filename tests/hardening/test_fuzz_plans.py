@@ -556,8 +556,11 @@ FOUND = {
     "a decimal comma": (
         _edit("vertical_well", "fluid: {density: 1100}", "fluid: {density: '1,1 sg'}"),
         "decimal point", "load"),
+    # on the unlumped mesh (on the default one it is lumped into the segment above)
     "a component too short to be a segment": (
-        _edit("vertical_well", "length: 150,", "length: 3.8e-290,"), "string.1", "validate"),
+        _edit("vertical_well", "length: 150,", "length: 3.8e-290,").replace(
+            "simulation:\n", "simulation:\n  lump_short_components: false\n", 1),
+        "string.1", "validate"),
     "a flow rate whose square overflows": (
         _edit("horizontal_well", 'flow_rate: "400 gpm"', "flow_rate: 1.3e154"),
         "operation.flow_rate", "validate"),

@@ -32,8 +32,14 @@ OPEN_STRIBECK = ["wellbore.1.friction={static: 0.3, kinetic: 0.25, law: stribeck
 OPEN_THRESHOLD = ["wellbore.1.friction={static: 0.3, kinetic: 0.25, law: threshold}"]
 
 
+# each component on segments of its own (the mesh of the earlier versions), so a
+# segment's material is its component's; lumped (the default) a segment spanning several
+# components takes equivalent moduli (drillsim.lumping, tests/verification/test_lumping.py)
+UNLUMPED = ["simulation.lump_short_components=false"]
+
+
 def _bundle(plan_path: Path, overrides=()):
-    loaded = load_plan(plan_path, list(overrides))
+    loaded = load_plan(plan_path, UNLUMPED + list(overrides))
     bundle, trajectory = bundle_from_loaded(loaded)
     return loaded, bundle, trajectory
 
@@ -223,7 +229,7 @@ def test_cli_runs_a_plan_with_a_law(law, tmp_path):
 def test_run_with_a_material_override_records_it(tmp_path):
     out = tmp_path / "run.h5"
     invoke_cli(["run", VERTICAL, "-o", out, "--duration", "0.2", "--quiet",
-                "--set", "string.collar.density=8000",
+                "--set", UNLUMPED[0], "--set", "string.collar.density=8000",
                 "--set", "string.collar.youngs_modulus=196e9"])
     with h5py.File(out, "r") as f:
         resolved = json.loads(f.attrs["resolved_parameters"])

@@ -118,10 +118,10 @@ def test_off_bottom_reports_torque_against_the_static_model(runs):
 
 def test_incomplete_run_says_so(tmp_path):
     out = tmp_path / "blowup.h5"
-    invoke_cli(["run", HORIZONTAL, "-o", out, "--duration", "2", "--quiet",
+    invoke_cli(["run", HORIZONTAL, "-o", out, "--duration", "3", "--quiet",
                 "--set", "simulation.integrator.dt=0.01",
                 "--set", "simulation.integrator.force=true",
-                # without the helical contact force the forced step blows up inside 2 s
+                # without the helical contact force the forced step blows up inside 3 s
                 "--set", "simulation.buckling=none"], code=3)
     result = invoke_cli(["summary", out])
     first = result.stdout.splitlines()[0]

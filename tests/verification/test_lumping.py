@@ -47,12 +47,13 @@ def edited(*replacements: tuple[str, str]):
     return load_plan_text(text)
 
 
-def test_off_by_default():
-    assert load_plan(HORIZONTAL).plan.simulation.lump_short_components is False
-    plain = bundle_from_loaded(load_plan(HORIZONTAL))[0]
-    # one segment per short component, as before
-    assert plain.n == 97
-    assert np.array_equal(plain.k_axial, bundle_of(30, False).k_axial)
+def test_on_by_default_and_the_earlier_mesh_on_request():
+    assert load_plan(HORIZONTAL).plan.simulation.lump_short_components is True
+    default = bundle_from_loaded(load_plan(HORIZONTAL))[0]
+    assert default.n == 95
+    assert np.array_equal(default.k_axial, bundle_of(30, True).k_axial)
+    # false: one segment per short component, the mesh of the earlier versions
+    assert bundle_of(30, False).n == 97
 
 
 @pytest.mark.parametrize("seg", [30.0, 10.0])
@@ -108,9 +109,9 @@ def test_a_short_shock_tool_is_a_spring_in_series():
     tool = (f"  - {{type: shock_tool, length: 4, od: \"6.75 in\", id: 0.0714, linear_mass: 150, "
             f"stiffness: {k_st}}}\n  - {{type: mud_motor,")
     shorter = ("length: 820,", "length: 816,")
-    plain = bundle_from_loaded(edited(shorter, ("  - {type: mud_motor,", tool)))[0]
-    lumped = bundle_from_loaded(edited(shorter, ("  - {type: mud_motor,", tool), (
-        "segment_length: 30", "segment_length: 30\n  lump_short_components: true")))[0]
+    plain = bundle_from_loaded(edited(shorter, ("  - {type: mud_motor,", tool), (
+        "segment_length: 30", "segment_length: 30\n  lump_short_components: false")))[0]
+    lumped = bundle_from_loaded(edited(shorter, ("  - {type: mud_motor,", tool)))[0]
     assert plain.n == 98 and lumped.n == 95
     assert (1.0 / lumped.k_axial).sum() == pytest.approx((1.0 / plain.k_axial).sum(), rel=1e-12)
     # the last segment holds collar, shock tool and motor: the tool's 1/k_st is in it

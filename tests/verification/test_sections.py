@@ -22,6 +22,11 @@ written entirely in field units (ft, in, ppg, lb/ft, ksi, lbf/in, lb) with every
 component type. Then the plan-level values of `drillsim validate --json` (string weight
 in air and buoyed, static hookload, lowest axial and torsional modes), each against an
 independent computation.
+
+Both plans are built with every component on segments of its own
+(`simulation.lump_short_components: false`), the discretisation these hand values
+describe; the default mesh, short components lumped into the segment above, is checked
+against this one in tests/verification/test_lumping.py.
 """
 
 from __future__ import annotations
@@ -218,7 +223,11 @@ def hand_segments(well: Well) -> dict[str, np.ndarray]:
     return out
 
 
+UNLUMPED = ["simulation.lump_short_components=false"]
+
+
 def field_plan(**simulation):
+    simulation.setdefault("lump_short_components", "false")
     text = FIELD_YAML
     for key, value in simulation.items():
         text = text.replace("simulation: {", f"simulation: {{{key}: {value}, ")
@@ -227,7 +236,8 @@ def field_plan(**simulation):
 
 def bundles():
     return {
-        "horizontal_well": (bundle_from_loaded(load_plan(HORIZONTAL))[0], HORIZONTAL_WELL),
+        "horizontal_well": (bundle_from_loaded(load_plan(HORIZONTAL, UNLUMPED))[0],
+                            HORIZONTAL_WELL),
         "field_units": (bundle_from_loaded(field_plan())[0], FIELD_WELL),
     }
 
@@ -318,9 +328,8 @@ def test_spot_values_of_the_shipped_drill_pipe():
 
 # --------------------------------------------------------------------------- plan level
 def validate_json(source) -> dict:
-    if isinstance(source, str):
-        return json.loads(invoke_cli(["validate", source, "--json"]).stdout)
-    return json.loads(invoke_cli(["validate", str(source), "--json"]).stdout)
+    pinned = ["--set", UNLUMPED[0]]
+    return json.loads(invoke_cli(["validate", str(source), "--json", *pinned]).stdout)
 
 
 @pytest.fixture(scope="module", params=["horizontal_well", "field_units"])
