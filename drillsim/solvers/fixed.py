@@ -16,6 +16,7 @@ import numpy as np
 
 from drillsim import layout as L
 from drillsim.kernels.step import advance
+from drillsim.solvers import sample_times
 
 
 @dataclass
@@ -39,7 +40,7 @@ class FixedStepSolver:
         self.fs = model.fs0.copy()
         self.E = np.zeros(L.N_E)
         self.aux = np.zeros(L.N_AUX)
-        self.samples_done = 0  # global sample count: time = samples_done * every * dt
+        self.samples_done = 0  # global sample count (sample_times gives their times)
         self.restored = False
         self.stop_flag = np.zeros(1, dtype=np.int64)  # non-zero: the kernel stops
 
@@ -62,7 +63,7 @@ class FixedStepSolver:
             int(node_rows[0]), max(1, int(node_rows[1])))
         start = self.samples_done
         self.samples_done += written
-        time = ((np.arange(start, start + written) + 1) * self.every) * self.dt
+        time = sample_times(start + 1, written, self.sample_interval)
         return Chunk(time, out[:, :written], onode[:, :written], energy[:written], status, node)
 
     def carried_state(self) -> dict:
@@ -72,7 +73,7 @@ class FixedStepSolver:
         `restore` with it continues the run exactly where it stands."""
         return {"y": self.y.copy(), "friction": self.fs.copy(), "energy": self.E.copy(),
                 "aux": self.aux.copy(), "samples": self.samples_done,
-                "time": self.samples_done * self.every * self.dt}
+                "time": float(sample_times(self.samples_done, 1, self.sample_interval)[0])}
 
     def restore(self, state: dict) -> None:
         """Continue from a `carried_state` of a run of the same model and step: the next
@@ -127,7 +128,7 @@ class FixedStepSolver:
         energy = np.zeros((1, L.N_E + 1))
         energy[0, :L.N_E] = self.E
         energy[0, -1] = mechanical_energy(self.y, NP, SP)
-        time = np.array([k * self.dt])
+        time = sample_times(self.samples_done, 1, self.sample_interval)
         return Chunk(time, out, onode, energy, 0, 0)
 
 

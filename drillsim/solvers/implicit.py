@@ -12,6 +12,7 @@ import numpy as np
 
 from drillsim import layout as L
 from drillsim.kernels.implicit_step import advance_implicit
+from drillsim.solvers import sample_times
 from drillsim.solvers.fixed import Chunk, FixedStepSolver, _in_worker_thread
 
 
@@ -30,7 +31,7 @@ class ImplicitSolver(FixedStepSolver):
             int(node_rows[0]), max(1, int(node_rows[1])))
         start = self.samples_done
         self.samples_done += written
-        time = ((np.arange(start, start + written) + 1) * self.every) * self.dt
+        time = sample_times(start + 1, written, self.sample_interval)
         return Chunk(time, out[:, :written], onode[:, :written], energy[:written], status, node)
 
 

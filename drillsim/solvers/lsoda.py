@@ -61,6 +61,7 @@ from drillsim import layout as L
 from drillsim.kernels.drive_law import speed_set_point
 from drillsim.kernels.rhs import banded_jacobian, dependency_pattern, outputs, rhs_permuted
 from drillsim.kernels.sampling import mechanical_energy
+from drillsim.solvers import sample_times
 from drillsim.solvers.fixed import Chunk
 
 TOP_ORDER = (L.TD_TLP, L.X_BLOCK, L.FEED_INT, L.TD_INT, L.TD_TORQUE, L.X_HOOK, L.V_HOOK,
@@ -298,7 +299,8 @@ class LsodaSolver:
         step size and order) is not carried: a restored run starts LSODA afresh there."""
         y = self.natural(np.asarray(self._stepper.y, dtype=float))
         return {"y": y[:self.n_mech].copy(), "energy": y[self.n_mech:].copy(),
-                "samples": self.samples_done, "time": self.samples_done * self.interval}
+                "samples": self.samples_done,
+                "time": float(sample_times(self.samples_done, 1, self.interval)[0])}
 
     def restore(self, state: dict) -> None:
         """Continue from a `carried_state`: LSODA restarts from that state and time."""
@@ -306,7 +308,7 @@ class LsodaSolver:
         y[:self.n_mech] = state["y"]
         y[self.n_mech:] = state["energy"]
         self.samples_done = int(state["samples"])
-        self._t0 = self.samples_done * self.interval
+        self._t0 = float(sample_times(self.samples_done, 1, self.interval)[0])
         self._z0 = y[self.perm].copy()
         self._stepper = self._make_stepper(self._z0, self._t0, self._atol_z)
         self._failed = False
@@ -330,7 +332,7 @@ class LsodaSolver:
         onode = np.zeros((L.N_ONODE, n_samples, n))
         energy = np.zeros((n_samples, L.N_E + 1))
         start = self.samples_done
-        times = (np.arange(start, start + n_samples) + 1) * self.interval
+        times = sample_times(start + 1, n_samples, self.interval)
         st = self._stepper
         written = 0
         status = 0

@@ -53,14 +53,13 @@ def test_the_issue_example_averages_seconds_30_to_60(drilling):
     with h5py.File(drilling, "r") as f:
         t = f["time"][:]
         wob = f["bit/weight_on_bit"][:]
-    # a sample's time is (k x steps per sample) x dt: 60 s may be stored as 60 s + 1 ulp,
-    # so the window's ends carry a nanosecond of slack
-    lo, hi = 30.0 - 1e-9, 60.0 + 1e-9
-    window = (t >= lo) & (t <= hi)
+    window = (t >= 30.0) & (t <= 60.0)
     expected = wob[window].mean()
     assert window.sum() == 3001  # seconds, not samples 30-60
     with xr.open_dataset(drilling, engine="h5netcdf", group="bit") as ds:
-        got = float(ds.weight_on_bit.sel(time=slice(lo, hi)).mean())
+        got = float(ds.weight_on_bit.sel(time=slice(30, 60)).mean())
+        # a sample time is the double nearest k x 10 ms: exact lookups find it
+        assert float(ds.weight_on_bit.sel(time=60.0)) == wob[6000]
     assert got == pytest.approx(expected, rel=1e-12)
     assert got != pytest.approx(wob[30:61].mean(), rel=1e-3)  # what samples would give
 
