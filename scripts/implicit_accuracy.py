@@ -48,8 +48,10 @@ import numpy as np
 from drillsim import simulation
 from drillsim.config.loader import load_plan
 plan, seg, mode, method, duration, window, out = sys.argv[1:8]
+# unlumped, as docs/verification/implicit.md was measured (lumped is the default since)
 overrides = [f"simulation.segment_length={seg}", f"operation.mode={mode}",
-             f"simulation.integrator.method={method}"] + sys.argv[8:]
+             f"simulation.integrator.method={method}",
+             "simulation.lump_short_components=false"] + sys.argv[8:]
 # compile (or load from the cache) with a tiny run first
 simulation.run(load_plan(plan, overrides + ["simulation.duration=0.02"]), Path(out),
                overwrite=True)

@@ -40,13 +40,18 @@ WINDOW = 20.0  # s at the end the statistics are taken over
 REFERENCE_DT = 0.25e-3  # s
 FRACTIONS = (0.5, 0.8)
 CASES = {  # label: (plan, overrides)
-    "horizontal well, 30 m": ("horizontal_well.yaml", ["simulation.segment_length=30"]),
+    # unlumped: each component on segments of its own (the default when these were
+    # measured; lumped is the default since)
+    "horizontal well, 30 m": ("horizontal_well.yaml", ["simulation.segment_length=30",
+                                                       "simulation.lump_short_components=false"]),
     "horizontal well, 30 m lumped": ("horizontal_well.yaml", [
         "simulation.segment_length=30", "simulation.lump_short_components=true"]),
-    "horizontal well, 10 m": ("horizontal_well.yaml", ["simulation.segment_length=10"]),
+    "horizontal well, 10 m": ("horizontal_well.yaml", ["simulation.segment_length=10",
+                                                       "simulation.lump_short_components=false"]),
     "horizontal well, 10 m lumped": ("horizontal_well.yaml", [
         "simulation.segment_length=10", "simulation.lump_short_components=true"]),
-    "build-and-hold well, 30 m": ("build_and_hold_well.yaml", []),
+    "build-and-hold well, 30 m": ("build_and_hold_well.yaml",
+                                  ["simulation.lump_short_components=false"]),
 }
 ONE_RUN = r"""
 import json, sys

@@ -60,6 +60,9 @@ WAVE_CHANNELS = {"hookload": "surface/hookload", "bit speed": "bit/angular_veloc
                  "surface torque": "surface/torque"}
 
 
+# the unlumped mesh (each component its own segments) of the 3 m references
+UNLUMPED = "simulation.lump_short_components=false"
+
 def statistics(out: Path, overrides: list[str], channels: dict, duration: float,
                window: float) -> tuple[dict, float]:
     """Standard deviation of each channel over the last `window` s; the run's dt."""
@@ -113,8 +116,8 @@ def slow_mode(out: Path) -> str:
 
 def wave_table(out: Path, extra: tuple = ()) -> list[str]:
     base = ["operation.mode=rotating_off_bottom"] + NO_FRICTION + NO_MOTOR + list(extra)
-    ref, ref_dt = statistics(out, base + ["simulation.segment_length=3"], WAVE_CHANNELS,
-                             30.0, 20.0)
+    ref, ref_dt = statistics(out, base + ["simulation.segment_length=3", UNLUMPED],
+                             WAVE_CHANNELS, 30.0, 20.0)
     rows = ["| mesh | dt (ms) | " + " | ".join(f"{n} std" for n in WAVE_CHANNELS) + " |",
             "|" + "---|" * (2 + len(WAVE_CHANNELS)),
             f"| 3 m (the reference) | {ref_dt * 1e3:.3g} | "
@@ -212,7 +215,9 @@ def mesh_table(out: Path) -> list[str]:
                 keep = f["time"][()] > DURATION - WINDOW
                 return {n: (float(np.mean(f[c][()][keep])), float(np.std(f[c][()][keep])))
                         for n, c in MESH_CHANNELS.items()}, result.dt
-        ref, ref_dt = stats(["simulation.segment_length=3"])
+        # the reference: every component on segments of its own (the mesh the committed
+        # tables were measured on; lumped is the default since then)
+        ref, ref_dt = stats(["simulation.segment_length=3", UNLUMPED])
         rows.append(f"| {label} | 3 m ({ref_dt * 1e3:.3g} ms) | " + " | ".join(
             f"{m:.4g} | {sd:.4g}" for m, sd in ref.values()) + " |")
         for seg in (30, 10):
