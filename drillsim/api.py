@@ -125,6 +125,7 @@ def validate(plan: PlanLike, overrides: Sequence[str] | None = None) -> dict:
         "bit_depth": bundle.bit_depth,
         "string_length": float(bundle.md_bottom[-1] - bundle.md_top[0]),
         "n_segments": bundle.n,
+        "lumped_components": _lumped_components(plan),
         "string_weight_air": float(bundle.weight_air.sum()),
         "string_weight_buoyed": float(bundle.weight_buoyed.sum()),
         "static_hookload": float(static.rotating_hookload),
@@ -139,6 +140,24 @@ def validate(plan: PlanLike, overrides: Sequence[str] | None = None) -> dict:
         **resolved_variants(plan),
         "warnings": absurd,  # physically absurd but valid inputs (drillsim.plausibility)
     }
+
+
+def _lumped_components(plan) -> list[dict]:
+    """The string components the mesh lumps into the segment above
+    (simulation.lump_short_components, drillsim.lumping): index, type, name and length
+    in m of each; empty when lumping is off."""
+    from drillsim.lumping import is_short
+    from drillsim.params import place_string
+
+    sim = plan.simulation
+    if not sim.lump_short_components:
+        return []
+    # the top component starts the string: it is never lumped (drillsim.lumping.groups_of)
+    return [{"index": c.index, "type": c.type,
+             "name": getattr(plan.string[c.index], "name", None),
+             "length": float(c.md_bottom - c.md_top)}
+            for c in place_string(plan)[1:]
+            if c.type != "bit" and is_short(c, sim.segment_length)]
 
 
 def _step_setter(loaded, bundle, limit) -> dict:

@@ -42,6 +42,7 @@ def format_validation(data: dict) -> str:
         f"N {data['north_at_hole_depth']:.1f} m, E {data['east_at_hole_depth']:.1f} m",
         f"  max dogleg severity {data['max_dogleg_severity']:.2f} deg/30 m",
         f"  bit depth           {data['bit_depth']:.1f} m, {data['n_segments']} segments",
+        *lumped_lines(data),
         f"  string weight       {data['string_weight_air'] / 1e3:.1f} kN in air, "
         f"{data['string_weight_buoyed'] / 1e3:.1f} kN buoyed",
         f"  static hookload     {data['static_hookload'] / 1e3:.1f} kN (rotating off bottom)",
@@ -95,6 +96,25 @@ def step_lines(data: dict) -> list[str]:
             f"                      (the largest step <= {why}",
             "                      that divides simulation.output.interval, so that every",
             "                      stored sample falls on a step)"]
+
+
+def lumped_lines(data: dict) -> list[str]:
+    """The components lumped into the segment above (api.validate's lumped_components),
+    wrapped to 80 columns."""
+    lumped = data.get("lumped_components") or []
+    if not lumped:
+        return []
+    names = [f"{c['length']:.3g} m {c['type']} (string[{c['index']}])" for c in lumped]
+    lines, line = [], "  lumped              "
+    for k, name in enumerate(names):
+        piece = name + ("," if k < len(names) - 1 else "")
+        if len(line) + len(piece) + 1 > 80 and line.strip() != "lumped":
+            lines.append(line.rstrip())
+            line = " " * 22
+        line += piece + " "
+    lines.append(line.rstrip())
+    lines.append(" " * 22 + "into the segment above (simulation.lump_short_components)")
+    return lines
 
 
 def lumping_hint(data: dict) -> list[str]:

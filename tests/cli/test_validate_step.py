@@ -181,3 +181,24 @@ def test_validate_names_the_fraction_of_the_stable_step():
     # the default mesh: 0.5 x the 6.06 ms limit, above the agitator's cap
     assert "(default dt 3.028 ms, 0.5 x)" in invoke_cli(["validate", HORIZONTAL]).stdout
 
+
+
+# --------------------------------------------------------------------------- lumping
+def test_validate_names_the_components_the_default_mesh_lumps():
+    """The 30 m default mesh lumps the 6 m agitator, the 18 m MWD collar and the 8 m
+    motor into the segment above (97 -> 95 segments); validate lists them, and nothing
+    with lumping off."""
+    data = validate_json()
+    assert [(c["index"], c["type"], c["length"]) for c in data["lumped_components"]] == [
+        (3, "agitator", 6.0), (5, "collar", 18.0), (6, "mud_motor", 8.0)]
+    assert data["lumped_components"][1]["name"] == "MWD / NMDC"
+    text = invoke_cli(["validate", HORIZONTAL]).stdout
+    assert "lumped              6 m agitator (string[3]), 18 m collar (string[5])," in text
+    assert "into the segment above (simulation.lump_short_components)" in text
+    assert max(len(line) for line in text.splitlines()) <= 80
+    off = validate_json(*UNLUMPED)
+    assert off["lumped_components"] == [] and off["n_segments"] == data["n_segments"] + 2
+    assert "lumped " not in invoke_cli(["validate", HORIZONTAL, *UNLUMPED]).stdout
+    # 10 m segments: the 18 m collar is two segments of its own, not lumped
+    fine = validate_json("--set", "simulation.segment_length=10")
+    assert [c["type"] for c in fine["lumped_components"]] == ["agitator", "mud_motor"]
