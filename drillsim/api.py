@@ -146,18 +146,18 @@ def _lumped_components(plan) -> list[dict]:
     """The string components the mesh lumps into the segment above
     (simulation.lump_short_components, drillsim.lumping): index, type, name and length
     in m of each; empty when lumping is off."""
-    from drillsim.lumping import is_short
+    from drillsim.lumping import groups_of
     from drillsim.params import place_string
 
     sim = plan.simulation
     if not sim.lump_short_components:
         return []
-    # the top component starts the string: it is never lumped (drillsim.lumping.groups_of)
+    tubulars = [c for c in place_string(plan) if c.type != "bit"]  # as params lumps them
+    # each group: a component with segments of its own, then those lumped below it
     return [{"index": c.index, "type": c.type,
              "name": getattr(plan.string[c.index], "name", None),
              "length": float(c.md_bottom - c.md_top)}
-            for c in place_string(plan)[1:]
-            if c.type != "bit" and is_short(c, sim.segment_length)]
+            for group in groups_of(tubulars, sim.segment_length) for c in group[1:]]
 
 
 def _step_setter(loaded, bundle, limit) -> dict:

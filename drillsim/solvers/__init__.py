@@ -25,3 +25,8 @@ def sample_times(first: int, count: int, interval: float) -> np.ndarray:
         # numerator x k is exact in float64 below 2^53: one rounding, the division
         return k * ratio.numerator / ratio.denominator
     return k * interval
+
+
+def sample_time(k: int, interval: float) -> float:
+    """The time of output sample k (sample_times of one sample), s."""
+    return float(sample_times(k, 1, interval)[0])

@@ -16,7 +16,7 @@ import numpy as np
 
 from drillsim import layout as L
 from drillsim.kernels.step import advance
-from drillsim.solvers import sample_times
+from drillsim.solvers import sample_time, sample_times
 
 
 @dataclass
@@ -73,7 +73,7 @@ class FixedStepSolver:
         `restore` with it continues the run exactly where it stands."""
         return {"y": self.y.copy(), "friction": self.fs.copy(), "energy": self.E.copy(),
                 "aux": self.aux.copy(), "samples": self.samples_done,
-                "time": float(sample_times(self.samples_done, 1, self.sample_interval)[0])}
+                "time": sample_time(self.samples_done, self.sample_interval)}
 
     def restore(self, state: dict) -> None:
         """Continue from a `carried_state` of a run of the same model and step: the next
@@ -128,7 +128,7 @@ class FixedStepSolver:
         energy = np.zeros((1, L.N_E + 1))
         energy[0, :L.N_E] = self.E
         energy[0, -1] = mechanical_energy(self.y, NP, SP)
-        time = sample_times(self.samples_done, 1, self.sample_interval)
+        time = np.array([sample_time(self.samples_done, self.sample_interval)])
         return Chunk(time, out, onode, energy, 0, 0)
 
 

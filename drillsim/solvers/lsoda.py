@@ -61,7 +61,7 @@ from drillsim import layout as L
 from drillsim.kernels.drive_law import speed_set_point
 from drillsim.kernels.rhs import banded_jacobian, dependency_pattern, outputs, rhs_permuted
 from drillsim.kernels.sampling import mechanical_energy
-from drillsim.solvers import sample_times
+from drillsim.solvers import sample_time, sample_times
 from drillsim.solvers.fixed import Chunk
 
 TOP_ORDER = (L.TD_TLP, L.X_BLOCK, L.FEED_INT, L.TD_INT, L.TD_TORQUE, L.X_HOOK, L.V_HOOK,
@@ -300,7 +300,7 @@ class LsodaSolver:
         y = self.natural(np.asarray(self._stepper.y, dtype=float))
         return {"y": y[:self.n_mech].copy(), "energy": y[self.n_mech:].copy(),
                 "samples": self.samples_done,
-                "time": float(sample_times(self.samples_done, 1, self.interval)[0])}
+                "time": sample_time(self.samples_done, self.interval)}
 
     def restore(self, state: dict) -> None:
         """Continue from a `carried_state`: LSODA restarts from that state and time."""
@@ -308,7 +308,7 @@ class LsodaSolver:
         y[:self.n_mech] = state["y"]
         y[self.n_mech:] = state["energy"]
         self.samples_done = int(state["samples"])
-        self._t0 = float(sample_times(self.samples_done, 1, self.interval)[0])
+        self._t0 = sample_time(self.samples_done, self.interval)
         self._z0 = y[self.perm].copy()
         self._stepper = self._make_stepper(self._z0, self._t0, self._atol_z)
         self._failed = False
